@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.20)
+project(ropenet VERSION 0.1.0 LANGUAGES CXX)
+
+# ropenet — object-wrapping rope nets (Liu et al., ACM TOG 2021). GPL-3.0-or-later.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROPENET_TESTS "Build the test suite" ON)
+option(ROPENET_BENCH "Build the benchmarks in bench/" ON)
+option(ROPENET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(ROPENET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(ROPENET_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/meshes" CACHE PATH "Shared test meshes")
+
+# Warnings for our own code only.
+set(ROPENET_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# --- core: plain data and geometry, std + Eigen only ---------------------------------------
+file(GLOB ROPENET_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(ropenet_core STATIC ${ROPENET_CORE_SOURCES})
+target_include_directories(ropenet_core PUBLIC include)
+target_link_libraries(ropenet_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_options(ropenet_core PRIVATE ${ROPENET_WARNINGS})
+
+# --- backends: the only code that includes CGAL ---------------------------------------------
+file(GLOB ROPENET_CGAL_SOURCES CONFIGURE_DEPENDS src/backends/cgal/*.cpp)
+add_library(ropenet_cgal STATIC ${ROPENET_CGAL_SOURCES})
+target_include_directories(ropenet_cgal PRIVATE src)
+target_link_libraries(ropenet_cgal PUBLIC ropenet_core PRIVATE CGAL::CGAL)
+# CGAL's headers are noisy; keep our warnings off there.
+
+# --- stages, report, pipeline --------------------------------------------------------------
+file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
+  src/intake/*.cpp src/report/*.cpp src/pipeline.cpp)
+add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
+target_include_directories(ropenet_lib PRIVATE src)
+target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal nlohmann_json::nlohmann_json)
+target_compile_options(ropenet_lib PRIVATE ${ROPENET_WARNINGS})
+target_compile_definitions(ropenet_lib PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
+
+# --- the command-line program: build/ropenet ------------------------------------------------
+add_executable(ropenet apps/ropenet/main.cpp)
+target_link_libraries(ropenet PRIVATE ropenet_lib CLI11::CLI11)
+target_compile_options(ropenet PRIVATE ${ROPENET_WARNINGS})
+target_compile_definitions(ropenet PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
+set_target_properties(ropenet PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+
+if(ROPENET_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROPENET_BENCH)
+  add_subdirectory(bench)
+endif()

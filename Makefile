@@ -1,0 +1,38 @@
+# ropenet — the two commands a user needs (README "Quick start"):
+#   make demo   set up, build Release, run the built-in demo object into out/demo
+#   make test   set up, build Release, run the whole test suite through ctest
+# Set-up installs missing Debian packages with apt-get (as root; skipped quickly when present).
+
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+# Debian 12 packages the build and the tests need.
+DEB_PACKAGES := cmake g++ make ccache pkg-config \
+  libeigen3-dev libcgal-dev libboost-dev libgmp-dev libmpfr-dev \
+  libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+
+.PHONY: demo test deps build clean
+
+demo: build
+	./$(BUILD)/ropenet demo -o out/demo
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS)
+
+# Installs only what is missing; a machine that has everything pays one dpkg-query.
+deps:
+	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(DEB_PACKAGES) 2>/dev/null | \
+	  awk '$$NF == "installed" {print $$1}' | sort > .deps-present; \
+	  for p in $(DEB_PACKAGES); do grep -qx "$$p" .deps-present || echo "$$p"; done; rm -f .deps-present); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:" $$missing; \
+	  if [ "$$(id -u)" -ne 0 ]; then echo "run as root (or install them yourself): apt-get install $$missing"; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+clean:
+	rm -rf $(BUILD) out

@@ -1,0 +1,185 @@
+// ropenet command line (DESIGN §5): run, demo, shapes, validate, batch.
+// Exit codes: 0 ok · 1 validate found a broken invariant · 2 usage · 3 bad input ·
+// 4 no valid net (or a stage not implemented yet) · 5 net written but no safe hoist plan.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "ropenet/core/errors.h"
+#include "ropenet/intake/shapes.h"
+#include "ropenet/pipeline.h"
+#include "ropenet/report/result_io.h"
+#include "ropenet/report/validate.h"
+
+namespace fs = std::filesystem;
+using namespace ropenet;
+
+namespace {
+
+// Progress on stderr: a line per stage, or JSON lines with --json-log.
+class ConsoleProgress : public Progress {
+ public:
+  ConsoleProgress(bool quiet, bool json) : quiet_(quiet), json_(json) {}
+  void stage_begin(const std::string& stage) override {
+    if (quiet_) return;
+    if (json_) std::fprintf(stderr, "{\"event\":\"stage_begin\",\"stage\":\"%s\"}\n", stage.c_str());
+    else std::fprintf(stderr, "[ropenet] %-9s ...\n", stage.c_str());
+  }
+  void stage_end(const std::string& stage, double seconds) override {
+    if (quiet_) return;
+    if (json_)
+      std::fprintf(stderr, "{\"event\":\"stage_end\",\"stage\":\"%s\",\"seconds\":%.6f}\n",
+                   stage.c_str(), seconds);
+    else std::fprintf(stderr, "[ropenet] %-9s done in %.2f s\n", stage.c_str(), seconds);
+  }
+  void note(const std::string& text) override {
+    if (quiet_) return;
+    if (json_) std::fprintf(stderr, "{\"event\":\"note\",\"text\":%s}\n", quoted(text).c_str());
+    else std::fprintf(stderr, "[ropenet]   %s\n", text.c_str());
+  }
+
+ private:
+  static std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (char ch : s) {
+      if (ch == '"' || ch == '\\') out += '\\';
+      if (static_cast<unsigned char>(ch) >= 0x20) out += ch;
+    }
+    return out + "\"";
+  }
+  bool quiet_, json_;
+};
+
+struct RunArgs {
+  std::string mesh;
+  std::string out;
+  std::string up = "z";
+  std::string stop_after = "assembly";
+  double height_m = 0, unit_m = 0, mass_kg = 0, envelope = 0;
+  bool quiet = false, json_log = false;
+  RunOptions options;
+};
+
+void add_run_options(CLI::App* cmd, RunArgs& a) {
+  cmd->add_option("-o,--out", a.out, "result folder (default out/<mesh name>)");
+  cmd->add_option("--up", a.up, "vertical axis: x, y, z, -x, -y, -z or a,b,c")->capture_default_str();
+  cmd->add_option("--height-m", a.height_m, "physical height along up, metres (default 1)");
+  cmd->add_option("--unit-m", a.unit_m, "metres per model unit (instead of --height-m)");
+  cmd->add_option("--mass-kg", a.mass_kg, "object mass, kg (default density x volume)");
+  cmd->add_option("--density", a.options.density_kg_m3, "density, kg/m^3")->capture_default_str();
+  cmd->add_option("--material", a.options.material, "rope material")->capture_default_str();
+  cmd->add_option("--rope-diameter-mm", a.options.rope_diameter_mm, "rope diameter, mm")->capture_default_str();
+  cmd->add_option("--k1", a.options.k1, "min curves per ending-loop side (eq. 7)")->capture_default_str();
+  cmd->add_option("--k2", a.options.k2, "max curves per ending-loop side (eq. 7)")->capture_default_str();
+  cmd->add_option("--seed", a.options.seed, "random seed")->capture_default_str();
+  cmd->add_option("--threads", a.options.threads, "worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--target-faces", a.options.target_faces, "remeshing target, faces")->capture_default_str();
+  cmd->add_option("--envelope", a.envelope, "force the alpha wrap with this alpha (unit frame)");
+  cmd->add_option("--stop-after", a.stop_after,
+                  "intake|loops|field|curves|select|tighten|hoist|assembly")->capture_default_str();
+  cmd->add_flag("--keep-intermediate", a.options.keep_intermediate, "keep key loops and curves in the JSON");
+  cmd->add_flag("-q,--quiet", a.quiet, "no progress on stderr");
+  cmd->add_flag("--json-log", a.json_log, "progress as JSON lines on stderr");
+}
+
+RunOptions finish_options(const RunArgs& a, const CLI::App* cmd) {
+  RunOptions o = a.options;
+  o.up = parse_up(a.up);
+  const auto stage = parse_stage(a.stop_after);
+  if (!stage) throw UsageError("--stop-after: unknown stage '" + a.stop_after + "'");
+  o.stop_after = *stage;
+  if (cmd->count("--height-m")) o.height_m = a.height_m;
+  if (cmd->count("--unit-m")) o.unit_m = a.unit_m;
+  if (cmd->count("--mass-kg")) o.mass_kg = a.mass_kg;
+  if (cmd->count("--envelope")) o.envelope = a.envelope;
+  if (o.threads < 0) throw UsageError("--threads must be >= 0");
+  return o;
+}
+
+std::string default_out(const std::string& mesh) {
+  if (mesh.rfind("shape:", 0) == 0) return "out/" + mesh.substr(6);
+  return "out/" + fs::path(mesh).stem().string();
+}
+
+int do_run(const RunArgs& a, const CLI::App* cmd) {
+  const RunOptions options = finish_options(a, cmd);
+  const std::string out = a.out.empty() ? default_out(a.mesh) : a.out;
+  ConsoleProgress progress(a.quiet, a.json_log);
+  const RawMesh raw = load_input(a.mesh);
+  const RunResult result = run_pipeline(raw, a.mesh, options, &progress);
+  write_result_folder(result, out);
+  if (a.quiet) return 0;
+  if (a.json_log)
+    std::fprintf(stderr, "{\"event\":\"written\",\"seconds\":%.6f}\n", result.total_seconds);
+  else std::fprintf(stderr, "[ropenet] wrote %s (%.2f s)\n", out.c_str(), result.total_seconds);
+  return 0;
+}
+
+int do_shapes() {
+  for (const ShapeInfo& s : list_shapes())
+    std::printf("%-14s %s%s\n", s.name.c_str(), s.description.c_str(),
+                s.name == demo_shape_name() ? " (demo)" : "");
+  return 0;
+}
+
+int do_validate(const std::string& dir) {
+  const LoadedResult loaded = load_result_folder(dir);
+  const ValidationReport report = validate_result(loaded);
+  std::fputs(report.text().c_str(), stdout);
+  return report.ok() ? 0 : static_cast<int>(ExitCode::kInvalid);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ropenet — rope nets that wrap an object so a crane can lift it (Liu et al. 2021)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("ropenet ") + ROPENET_VERSION);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "compute a rope net for a mesh file or shape:NAME");
+  run->add_option("mesh", run_args.mesh, "mesh file (.obj .off .ply .stl) or shape:NAME")->required();
+  add_run_options(run, run_args);
+
+  RunArgs demo_args;
+  CLI::App* demo = app.add_subcommand("demo", "run the built-in demo object");
+  add_run_options(demo, demo_args);
+
+  app.add_subcommand("shapes", "list the built-in objects");
+
+  std::string validate_dir;
+  CLI::App* validate = app.add_subcommand("validate", "re-check every invariant of a result folder");
+  validate->add_option("dir", validate_dir, "result folder")->required();
+
+  std::vector<std::string> batch_paths;
+  CLI::App* batch = app.add_subcommand("batch", "many models, one summary table");
+  batch->add_option("paths", batch_paths, "mesh files or folders")->required();
+  batch->add_option("-o,--out", run_args.out, "output folder");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the help text or the usage error; our exit code for bad usage is 2.
+    return app.exit(e) == 0 ? 0 : static_cast<int>(ExitCode::kUsage);
+  }
+  try {
+    if (run->parsed()) return do_run(run_args, run);
+    if (demo->parsed()) {
+      demo_args.mesh = "shape:" + demo_shape_name();
+      if (demo_args.out.empty()) demo_args.out = "out/demo";
+      return do_run(demo_args, demo);
+    }
+    if (app.got_subcommand("shapes")) return do_shapes();
+    if (validate->parsed()) return do_validate(validate_dir);
+    if (batch->parsed()) throw NoNetError("ropenet batch is not implemented yet");
+  } catch (const Error& e) {
+    std::fprintf(stderr, "ropenet: error: %s\n", e.what());
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ropenet: internal error: %s\n", e.what());
+    return static_cast<int>(ExitCode::kInternal);
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+// Options of a whole run (the CLI's flags, DESIGN §5) and the pipeline's stage names.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "ropenet/core/mesh.h"
+
+namespace ropenet {
+
+/// Pipeline stages in order (DESIGN §1).
+enum class Stage { kIntake, kLoops, kField, kCurves, kSelect, kTighten, kHoist, kAssembly };
+
+constexpr std::array<Stage, 8> kAllStages = {Stage::kIntake,  Stage::kLoops,   Stage::kField,
+                                             Stage::kCurves,  Stage::kSelect,  Stage::kTighten,
+                                             Stage::kHoist,   Stage::kAssembly};
+
+const char* stage_name(Stage stage);
+std::optional<Stage> parse_stage(const std::string& name);
+
+/// Everything a run can be told. Defaults are the paper's values or DESIGN's.
+struct RunOptions {
+  Vec3 up = Vec3(0, 0, 1);               ///< vertical axis of the object, model frame, unit
+  std::optional<double> height_m;        ///< physical height along `up`; 1 m if neither is given
+  std::optional<double> unit_m;          ///< metres per model unit (instead of height_m)
+  std::optional<double> mass_kg;         ///< object mass; else density × volume
+  double density_kg_m3 = 2000.0;         ///< stone
+  std::string material = "nylon";        ///< rope material (hoist stage)
+  double rope_diameter_mm = 10.0;        ///< rope diameter
+  int k1 = 2;                            ///< eq. (7): min curves per ending-loop side
+  int k2 = 3;                            ///< eq. (7): max curves per ending-loop side
+  std::uint64_t seed = 1;                ///< drives every random choice
+  int threads = 0;                       ///< 0 = all hardware threads
+  int target_faces = 20000;              ///< remeshing target (faces)
+  std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)
+  Stage stop_after = Stage::kAssembly;   ///< write what exists after this stage and stop
+  bool keep_intermediate = false;        ///< keep key loops / curves in ropenet.json
+};
+
+}  // namespace ropenet

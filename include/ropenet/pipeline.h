@@ -1,0 +1,52 @@
+// The pipeline orchestrator: the one place that knows the order of the stages (DESIGN §1),
+// times each, reports progress, and stops after the stage the user asked for. A stage that is
+// not built yet stops the run with NotImplementedError — never a made-up net.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ropenet/core/hoist_plan.h"
+#include "ropenet/core/params.h"
+#include "ropenet/core/progress.h"
+#include "ropenet/core/rope_graph.h"
+#include "ropenet/intake/intake.h"
+#include "ropenet/intake/read_mesh.h"
+
+namespace ropenet {
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0;
+};
+
+/// Figures of merit of a net (paper §6.2); empty until the stage that measures them has run.
+struct NetMetrics {
+  std::optional<double> tightness;             ///< eq. (14)
+  std::optional<double> stress_sum;            ///< eq. (13) at the chosen plan
+  std::optional<double> max_penetration_unit;  ///< deepest rope point inside the object
+  std::optional<double> max_knot_residual;     ///< force-balance residual after tightening
+};
+
+/// Everything a run produced, in the unit frame (the writer converts to model units).
+struct RunResult {
+  std::string input_path;              ///< as given, or "shape:NAME"
+  RunOptions options;                  ///< as used
+  IntakeResult intake;                 ///< surface, frame, units, mass
+  std::vector<Stage> completed;        ///< stages run to the end, in order
+  std::optional<RopeGraph> net;        ///< the rope net once a stage has built one
+  std::optional<HoistPlan> hoist;      ///< the hoisting plan once planned
+  NetMetrics metrics;
+  std::vector<StageTiming> timings;    ///< per completed stage
+  double total_seconds = 0;
+};
+
+/// Reads `path` ("shape:NAME" builds a built-in object). Throws InputError.
+RawMesh load_input(const std::string& path);
+
+/// Runs the stages up to options.stop_after. Throws Error subclasses (see core/errors.h).
+RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
+                       const RunOptions& options, Progress* progress = nullptr);
+
+}  // namespace ropenet

@@ -1,0 +1,88 @@
+// Stage order, timing and stop-after (DESIGN §1, §5).
+#include "ropenet/pipeline.h"
+
+#include <chrono>
+
+#include "ropenet/core/errors.h"
+#include "ropenet/intake/shapes.h"
+
+namespace ropenet {
+namespace {
+
+IntakeOptions intake_options(const RunOptions& o) {
+  IntakeOptions io;
+  io.target_faces = o.target_faces;
+  io.up = o.up;
+  io.height_m = o.height_m;
+  io.unit_m = o.unit_m;
+  io.mass_kg = o.mass_kg;
+  io.density_kg_m3 = o.density_kg_m3;
+  io.repair.forced_alpha_unit = o.envelope;
+  return io;
+}
+
+// Runs one stage, timing it; `body` does the work and fills `result`.
+template <class Body>
+void run_stage(Stage stage, RunResult& result, Progress* progress, Body&& body) {
+  const auto start = std::chrono::steady_clock::now();
+  if (progress) progress->stage_begin(stage_name(stage));
+  body();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) progress->stage_end(stage_name(stage), seconds);
+  result.timings.push_back({stage_name(stage), seconds});
+  result.completed.push_back(stage);
+}
+
+}  // namespace
+
+RawMesh load_input(const std::string& path) {
+  const std::string prefix = "shape:";
+  if (path.rfind(prefix, 0) == 0) {
+    const std::string name = path.substr(prefix.size());
+    TriMesh mesh;
+    try {
+      mesh = make_shape(name);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, 0, e.what());
+    }
+    RawMesh raw;
+    raw.format = "shape";
+    raw.source = path;
+    for (int v = 0; v < mesh.num_vertices(); ++v) raw.points.push_back(mesh.vertex(v));
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      raw.polygons.push_back({mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)});
+    return raw;
+  }
+  RawMesh raw = read_mesh(path);
+  raw.source = path;
+  return raw;
+}
+
+RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
+                       const RunOptions& options, Progress* progress) {
+  if (options.k1 < 1 || options.k2 < options.k1)
+    throw UsageError("--k1 and --k2 must satisfy 1 <= k1 <= k2");
+  if (!(options.rope_diameter_mm > 0)) throw UsageError("--rope-diameter-mm must be positive");
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  result.input_path = input_path;
+  result.options = options;
+
+  for (Stage stage : kAllStages) {
+    switch (stage) {
+      case Stage::kIntake:
+        run_stage(stage, result, progress,
+                  [&] { result.intake = compute_intake(input, intake_options(options), progress); });
+        break;
+      default:
+        throw NotImplementedError(stage_name(stage));
+    }
+    if (stage == options.stop_after) break;
+  }
+  result.total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ropenet

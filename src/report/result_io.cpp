@@ -1,0 +1,411 @@
+// ropenet-1 writer and reader (DESIGN §4) and the atomic result folder.
+#include "ropenet/report/result_io.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ropenet/core/errors.h"
+#include "ropenet/intake/read_mesh.h"
+
+#ifndef ROPENET_VERSION
+#define ROPENET_VERSION "0.0.0"
+#endif
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace ropenet {
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+template <class T>
+json optional_number(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+json polyline_json(const Polyline& line, const Frame& frame) {
+  json out = json::array();
+  for (const Vec3& p : line) out.push_back(vec(frame.to_model(p)));
+  return out;
+}
+
+json input_json(const RunResult& r) {
+  const IntakeResult& in = r.intake;
+  json input = {{"path", r.input_path},
+                {"vertices", in.input_vertices},
+                {"faces", in.input_faces},
+                {"repair", in.repair},
+                {"repair_reasons", in.repair_reasons}};
+  input["envelope"] = in.repair == "wrapped"
+                          ? json{{"alpha_unit", in.envelope_alpha_unit},
+                                 {"offset_unit", in.envelope_offset_unit}}
+                          : json(nullptr);
+  return input;
+}
+
+json object_json(const RunResult& r) {
+  const IntakeResult& in = r.intake;
+  return {{"surface_vertices", in.surface.num_vertices()},
+          {"surface_faces", in.surface.num_faces()},
+          {"target_edge_unit", in.target_edge_unit},
+          {"volume_m3", in.volume_m3},
+          {"mass_kg", in.mass_kg},
+          {"center_of_gravity", vec(in.frame.to_model(in.center_of_gravity))}};
+}
+
+json options_json(const RunOptions& o) {
+  // Thread count is left out on purpose: the result must not depend on it.
+  return {{"seed", o.seed},
+          {"k1", o.k1},
+          {"k2", o.k2},
+          {"material", o.material},
+          {"rope_diameter_mm", o.rope_diameter_mm},
+          {"target_faces", o.target_faces},
+          {"envelope", optional_number(o.envelope)},
+          {"stop_after", stage_name(o.stop_after)},
+          {"keep_intermediate", o.keep_intermediate}};
+}
+
+void add_net_json(json& j, const RopeGraph& g, const Frame& frame) {
+  for (int n = 0; n < g.num_nodes(); ++n)
+    j["nodes"].push_back({{"id", n}, {"position", vec(frame.to_model(g.nodes[n]))}});
+  for (int e = 0; e < g.num_edges(); ++e) {
+    const RopeEdge& edge = g.edges[e];
+    j["edges"].push_back({{"id", e},
+                          {"ends", {edge.ends[0], edge.ends[1]}},
+                          {"polyline", polyline_json(edge.polyline, frame)},
+                          {"length", frame.length_to_model(polyline_length(edge.polyline))},
+                          {"kind", edge_kind_name(edge.kind)}});
+  }
+  for (const auto& rot : g.rotation) {
+    json knot = json::array();
+    for (const HalfEdgeRef& h : rot) knot.push_back({h.edge, h.end});
+    j["rotation"].push_back(knot);
+  }
+  if (!g.circuit.empty()) {
+    j["circuit"] = json::array();
+    for (const CircuitStep& s : g.circuit)
+      j["circuit"].push_back(
+          {{"edge", s.edge}, {"from", s.from}, {"to", s.to}, {"forward", s.forward}});
+  }
+}
+
+json hoist_json(const HoistPlan& h, const Frame& frame) {
+  json anchors = json::array();
+  for (const HoistAnchor& a : h.anchors)
+    anchors.push_back({{"position", vec(frame.to_model(a.position))}, {"edge", a.edge}});
+  json tensions = json::array();
+  for (const auto& t : h.edge_tension_n) tensions.push_back({t[0], t[1]});
+  return {{"lift_point", vec(frame.to_model(h.lift_point))},
+          {"center_of_gravity", vec(frame.to_model(h.center_of_gravity))},
+          {"mass_kg", h.mass_kg},
+          {"anchors", anchors},
+          {"sling_tension_n", {h.sling_tension_n[0], h.sling_tension_n[1]}},
+          {"edge_tension_n", tensions},
+          {"edge_stress_pa", h.edge_stress_pa},
+          {"material",
+           {{"name", h.material.name},
+            {"diameter_m", h.material.diameter_m},
+            {"yield_pa", h.material.yield_pa}}},
+          {"max_stress_pa", h.max_stress_pa},
+          {"valid", h.valid},
+          {"reinforcement_rounds", h.reinforcement_rounds}};
+}
+
+json metrics_json(const RunResult& r) {
+  const double length_unit = r.net ? r.net->total_length() : 0.0;
+  const double m_per_unit_frame = r.intake.meters_per_unit / r.intake.frame.scale;
+  return {{"node_count", r.net ? r.net->num_nodes() : 0},
+          {"edge_count", r.net ? r.net->num_edges() : 0},
+          {"rope_length_unit", length_unit},
+          {"rope_length_m", length_unit * m_per_unit_frame},
+          {"tightness", optional_number(r.metrics.tightness)},
+          {"stress_sum", optional_number(r.metrics.stress_sum)},
+          {"max_penetration_unit", optional_number(r.metrics.max_penetration_unit)},
+          {"max_knot_residual", optional_number(r.metrics.max_knot_residual)}};
+}
+
+std::string format_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw OutputError("cannot write " + path.string());
+}
+
+std::string surface_obj(const TriMesh& unit_surface, const Frame& frame) {
+  std::ostringstream out;
+  out << "# ropenet surface: the closed surface the net was computed on (model units)\n";
+  for (int v = 0; v < unit_surface.num_vertices(); ++v) {
+    const Vec3 p = frame.to_model(unit_surface.vertex(v));
+    out << "v " << format_number(p.x()) << ' ' << format_number(p.y()) << ' '
+        << format_number(p.z()) << '\n';
+  }
+  for (int f = 0; f < unit_surface.num_faces(); ++f)
+    out << "f " << unit_surface.F(f, 0) + 1 << ' ' << unit_surface.F(f, 1) + 1 << ' '
+        << unit_surface.F(f, 2) + 1 << '\n';
+  return out.str();
+}
+
+std::string net_obj(const RopeGraph& g, const Frame& frame) {
+  std::ostringstream out;
+  out << "# ropenet net: one polyline per rope edge (model units)\n";
+  int next = 1;
+  for (int e = 0; e < g.num_edges(); ++e) {
+    const RopeEdge& edge = g.edges[e];
+    out << "o edge_" << e << '_' << edge_kind_name(edge.kind) << '\n';
+    for (const Vec3& u : edge.polyline) {
+      const Vec3 p = frame.to_model(u);
+      out << "v " << format_number(p.x()) << ' ' << format_number(p.y()) << ' '
+          << format_number(p.z()) << '\n';
+    }
+    out << 'l';
+    for (size_t i = 0; i < edge.polyline.size(); ++i) out << ' ' << next + int(i);
+    out << '\n';
+    next += static_cast<int>(edge.polyline.size());
+  }
+  return out.str();
+}
+
+// An existing target may be replaced only if nothing in it is the user's.
+void check_replaceable(const fs::path& target) {
+  if (!fs::exists(target)) return;
+  if (!fs::is_directory(target))
+    throw OutputError("output " + target.string() + " exists and is not a folder");
+  const auto& ours = result_file_names();
+  for (const auto& entry : fs::directory_iterator(target)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(ours.begin(), ours.end(), name) == ours.end())
+      throw OutputError("output folder " + target.string() + " holds '" + name +
+                        "', which ropenet did not write; choose another -o");
+  }
+}
+
+// SIGINT/SIGTERM wait while the folder is swapped in, so an interrupt never leaves half of it.
+class SignalsBlocked {
+ public:
+  SignalsBlocked() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~SignalsBlocked() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+
+ private:
+  sigset_t old_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& result_file_names() {
+  static const std::vector<std::string> names = {"ropenet.json", "surface.obj", "net.obj",
+                                                 "assembly.md", "report.html", "report.png"};
+  return names;
+}
+
+std::string result_to_json(const RunResult& r) {
+  const Frame& frame = r.intake.frame;
+  json j;
+  j["format"] = kFormatName;
+  j["tool"] = {{"name", "ropenet"}, {"version", ROPENET_VERSION}};
+  j["input"] = input_json(r);
+  j["up"] = vec(r.intake.up);
+  j["units"] = {{"meters_per_unit", r.intake.meters_per_unit}};
+  j["normalization"] = {{"center", vec(frame.center)}, {"scale", frame.scale}};
+  j["surface"] = "surface.obj";
+  j["object"] = object_json(r);
+  j["options"] = options_json(r.options);
+  json stages = json::array();
+  for (Stage s : r.completed) stages.push_back(stage_name(s));
+  j["completed_stages"] = stages;
+  j["nodes"] = json::array();
+  j["edges"] = json::array();
+  j["rotation"] = json::array();
+  if (r.net) add_net_json(j, *r.net, frame);
+  if (r.hoist) j["hoist"] = hoist_json(*r.hoist, frame);
+  j["metrics"] = metrics_json(r);
+  json timings = json::object();
+  for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
+  timings["total"] = r.total_seconds;
+  j["timings_s"] = timings;
+  return j.dump(1) + "\n";
+}
+
+void write_result_folder(const RunResult& r, const std::string& dir) {
+  const fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
+  const fs::path parent = target.parent_path();
+  const std::string name = target.filename().string();
+  if (name.empty() || name == "." || name == "..") throw OutputError("bad output folder: " + dir);
+  check_replaceable(target);
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw OutputError("cannot create " + parent.string() + ": " + ec.message());
+
+  const std::string tag = std::to_string(getpid());
+  const fs::path tmp = parent / ("." + name + ".tmp-" + tag);
+  const fs::path old = parent / ("." + name + ".old-" + tag);
+  SignalsBlocked quiet;
+  fs::remove_all(tmp, ec);
+  try {
+    fs::create_directory(tmp);
+    write_text(tmp / "ropenet.json", result_to_json(r));
+    write_text(tmp / "surface.obj", surface_obj(r.intake.surface, r.intake.frame));
+    if (r.net) write_text(tmp / "net.obj", net_obj(*r.net, r.intake.frame));
+    const bool replacing = fs::exists(target);
+    if (replacing) fs::rename(target, old);
+    try {
+      fs::rename(tmp, target);
+    } catch (...) {
+      if (replacing) fs::rename(old, target);
+      throw;
+    }
+    if (replacing) fs::remove_all(old, ec);
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(tmp, ec);
+    throw OutputError(std::string("cannot write the result: ") + e.what());
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading a result back.
+
+namespace {
+
+Vec3 read_vec(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw std::runtime_error(what + " is not a 3-vector");
+  Vec3 v(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  if (!v.allFinite()) throw std::runtime_error(what + " is not finite");
+  return v;
+}
+
+void read_net(const json& j, LoadedResult& out) {
+  RopeGraph& g = out.graph;
+  for (const json& n : j.at("nodes")) g.nodes.push_back(read_vec(n.at("position"), "node position"));
+  for (const json& e : j.at("edges")) {
+    RopeEdge edge;
+    edge.ends = {e.at("ends").at(0).get<int>(), e.at("ends").at(1).get<int>()};
+    for (const json& p : e.at("polyline")) edge.polyline.push_back(read_vec(p, "polyline point"));
+    const auto kind = parse_edge_kind(e.value("kind", std::string("assistant")));
+    if (!kind) throw std::runtime_error("unknown edge kind");
+    edge.kind = *kind;
+    g.edges.push_back(std::move(edge));
+  }
+  if (j.contains("rotation")) {
+    for (const json& knot : j.at("rotation")) {
+      if (!knot.is_array() || knot.size() != 4)
+        throw std::runtime_error("a rotation entry does not list 4 half-edges");
+      std::array<HalfEdgeRef, 4> rot;
+      for (int i = 0; i < 4; ++i) rot[i] = {knot[i].at(0).get<int>(), knot[i].at(1).get<int>()};
+      g.rotation.push_back(rot);
+    }
+    out.has_rotation = !g.rotation.empty() || g.nodes.empty();
+  }
+  if (j.contains("circuit")) {
+    out.has_circuit = true;
+    for (const json& s : j.at("circuit"))
+      g.circuit.push_back({s.at("edge").get<int>(), s.at("from").get<int>(),
+                           s.at("to").get<int>(), s.value("forward", true)});
+  }
+}
+
+HoistPlan read_hoist(const json& h) {
+  HoistPlan plan;
+  plan.lift_point = read_vec(h.at("lift_point"), "lift_point");
+  plan.center_of_gravity = read_vec(h.at("center_of_gravity"), "center_of_gravity");
+  plan.mass_kg = h.at("mass_kg").get<double>();
+  for (int i = 0; i < 2; ++i) {
+    plan.anchors[i].position = read_vec(h.at("anchors").at(i).at("position"), "anchor");
+    plan.anchors[i].edge = h.at("anchors").at(i).at("edge").get<int>();
+    plan.sling_tension_n[i] = h.at("sling_tension_n").at(i).get<double>();
+  }
+  for (const json& t : h.at("edge_tension_n"))
+    plan.edge_tension_n.push_back({t.at(0).get<double>(), t.at(1).get<double>()});
+  plan.edge_stress_pa = h.at("edge_stress_pa").get<std::vector<double>>();
+  plan.material.name = h.at("material").at("name").get<std::string>();
+  plan.material.diameter_m = h.at("material").at("diameter_m").get<double>();
+  plan.material.yield_pa = h.at("material").at("yield_pa").get<double>();
+  plan.max_stress_pa = h.at("max_stress_pa").get<double>();
+  plan.valid = h.at("valid").get<bool>();
+  plan.reinforcement_rounds = h.value("reinforcement_rounds", 0);
+  return plan;
+}
+
+TriMesh read_surface(const std::string& path) {
+  const RawMesh raw = read_mesh(path);
+  TriMesh mesh;
+  mesh.V.resize(static_cast<int>(raw.points.size()), 3);
+  for (size_t i = 0; i < raw.points.size(); ++i) mesh.V.row(i) = raw.points[i].transpose();
+  mesh.F.resize(static_cast<int>(raw.polygons.size()), 3);
+  for (size_t f = 0; f < raw.polygons.size(); ++f) {
+    if (raw.polygons[f].size() != 3) throw InputError(path, 0, "surface face is not a triangle");
+    mesh.F.row(f) << raw.polygons[f][0], raw.polygons[f][1], raw.polygons[f][2];
+  }
+  return mesh;
+}
+
+}  // namespace
+
+bool LoadedResult::completed_stage(const std::string& stage) const {
+  return std::find(completed.begin(), completed.end(), stage) != completed.end();
+}
+
+LoadedResult load_result_folder(const std::string& dir) {
+  LoadedResult out;
+  out.dir = dir;
+  const std::string json_path = (fs::path(dir) / "ropenet.json").string();
+  std::ifstream in(json_path, std::ios::binary);
+  if (!in) throw InputError(json_path, 0, "cannot open (is this a ropenet result folder?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(json_path, 0, std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    out.format = j.at("format").get<std::string>();
+    if (out.format != kFormatName)
+      throw std::runtime_error("format is '" + out.format + "', expected " + kFormatName);
+    out.completed = j.value("completed_stages", std::vector<std::string>{});
+    out.frame.center = read_vec(j.at("normalization").at("center"), "normalization.center");
+    out.frame.scale = j.at("normalization").at("scale").get<double>();
+    if (!(out.frame.scale > 0)) throw std::runtime_error("normalization.scale is not positive");
+    out.up = read_vec(j.at("up"), "up");
+    out.meters_per_unit = j.at("units").at("meters_per_unit").get<double>();
+    read_net(j, out);
+    if (j.contains("hoist") && !j["hoist"].is_null()) {
+      out.hoist = read_hoist(j["hoist"]);
+      out.rope_diameter_m = out.hoist->material.diameter_m;
+    } else if (j.contains("options") && j["options"].contains("rope_diameter_mm")) {
+      out.rope_diameter_m = j["options"]["rope_diameter_mm"].get<double>() / 1000.0;
+    }
+    const std::string surface = j.value("surface", std::string("surface.obj"));
+    out.surface = read_surface((fs::path(dir) / surface).string());
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(json_path, 0, e.what());
+  }
+  return out;
+}
+
+}  // namespace ropenet

@@ -1,0 +1,48 @@
+// The orchestrator: stage order, stop-after, and honest refusal of stages not built yet.
+#include <gtest/gtest.h>
+
+#include "ropenet/core/errors.h"
+#include "ropenet/pipeline.h"
+
+namespace ropenet {
+namespace {
+
+TEST(Pipeline, StopAfterIntakeRunsOnlyIntake) {
+  RunOptions opt;
+  opt.stop_after = Stage::kIntake;
+  opt.target_faces = 2000;
+  const RunResult r = run_pipeline(load_input("shape:capsule"), "shape:capsule", opt);
+  ASSERT_EQ(r.completed.size(), 1u);
+  EXPECT_EQ(r.completed[0], Stage::kIntake);
+  ASSERT_EQ(r.timings.size(), 1u);
+  EXPECT_EQ(r.timings[0].stage, "intake");
+  EXPECT_GE(r.total_seconds, r.timings[0].seconds);
+  EXPECT_FALSE(r.net.has_value());
+}
+
+TEST(Pipeline, UnbuiltStageThrowsNotImplemented) {
+  RunOptions opt;
+  opt.target_faces = 2000;
+  try {
+    run_pipeline(load_input("shape:capsule"), "shape:capsule", opt);
+    FAIL() << "a full run cannot succeed before every stage exists";
+  } catch (const NotImplementedError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kNoNet);
+    EXPECT_NE(std::string(e.what()).find("is not implemented yet"), std::string::npos);
+  }
+}
+
+TEST(Pipeline, StageNamesRoundTrip) {
+  for (Stage s : kAllStages) EXPECT_EQ(parse_stage(stage_name(s)), s);
+  EXPECT_FALSE(parse_stage("loop").has_value());
+}
+
+TEST(Pipeline, InconsistentOptionsAreUsageErrors) {
+  RunOptions opt;
+  opt.k1 = 3;
+  opt.k2 = 2;
+  EXPECT_THROW(run_pipeline(load_input("shape:cube"), "shape:cube", opt), UsageError);
+}
+
+}  // namespace
+}  // namespace ropenet

@@ -1,0 +1,178 @@
+// `ropenet validate` on hand-made nets: a valid one passes, and each way of breaking it is
+// reported by the check that should catch it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "report/great_circles.h"
+#include "ropenet/core/knot_geometry.h"
+#include "ropenet/report/result_io.h"
+#include "ropenet/report/validate.h"
+#include "support/test_support.h"
+
+namespace ropenet {
+namespace {
+
+using Status = ValidationCheck::Status;
+
+ValidationReport validate_written(const RunResult& r) {
+  const std::string dir = testing::scratch_dir("validate") + "/result";
+  write_result_folder(r, dir);
+  return validate_result(load_result_folder(dir));
+}
+
+Status status_of(const ValidationReport& report, const std::string& name) {
+  for (const auto& c : report.checks)
+    if (c.name == name) return c.status;
+  ADD_FAILURE() << "no check named " << name << "\n" << report.text();
+  return Status::kSkip;
+}
+
+TEST(Validate, TwoGreatCirclesAreAValidNet) {
+  const ValidationReport report = validate_written(testing::great_circle_result());
+  EXPECT_TRUE(report.ok()) << report.text();
+  for (const char* check : {"surface", "edges", "joined", "degree", "connected", "rotation",
+                            "circuit", "turns", "penetration", "balance"})
+    EXPECT_EQ(status_of(report, check), Status::kPass) << check << "\n" << report.text();
+  EXPECT_EQ(status_of(report, "hoist"), Status::kSkip);
+}
+
+TEST(Validate, GeometryGivesTheSameRotationAsTheFile) {
+  const RunResult r = testing::great_circle_result();
+  for (int n = 0; n < 2; ++n) {
+    const Vec3 normal = r.net->nodes[n].normalized();
+    const auto rot = rotation_from_geometry(*r.net, n, normal, 0.01);
+    ASSERT_TRUE(rot.has_value());
+    EXPECT_TRUE(same_cyclic_order(*rot, r.net->rotation[n]));
+  }
+}
+
+TEST(Validate, MissingEdgeBreaksDegree) {
+  RunResult r = testing::great_circle_result();
+  r.net->edges.pop_back();
+  r.net->circuit.clear();
+  const auto report = validate_written(r);
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(status_of(report, "degree"), Status::kFail);
+}
+
+TEST(Validate, SecondComponentIsReported) {
+  RunResult r = testing::great_circle_result();
+  RopeGraph copy = *r.net;  // a second pair of circles, 5 % outside the first, not joined
+  RopeGraph& g = *r.net;
+  const int n0 = g.num_nodes(), e0 = g.num_edges();
+  for (const Vec3& p : copy.nodes) g.nodes.push_back(1.05 * p);
+  for (RopeEdge e : copy.edges) {
+    for (Vec3& p : e.polyline) p *= 1.05;
+    e.ends = {e.ends[0] + n0, e.ends[1] + n0};
+    g.edges.push_back(e);
+  }
+  for (auto rot : copy.rotation) {
+    for (auto& h : rot) h.edge += e0;
+    g.rotation.push_back(rot);
+  }
+  g.circuit.clear();
+  const auto report = validate_written(r);
+  EXPECT_EQ(status_of(report, "connected"), Status::kFail);
+  EXPECT_EQ(status_of(report, "degree"), Status::kPass);
+}
+
+TEST(Validate, StraightPassThroughAKnotIsReported) {
+  RunResult r = testing::great_circle_result();
+  // Around one circle and then the other: straight through both poles.
+  r.net->circuit = {{0, 0, 1, true}, {1, 1, 0, true}, {2, 0, 1, true}, {3, 1, 0, true}};
+  const auto report = validate_written(r);
+  EXPECT_EQ(status_of(report, "circuit"), Status::kPass);
+  EXPECT_EQ(status_of(report, "turns"), Status::kFail);
+}
+
+TEST(Validate, CircuitMissingAnEdgeIsReported) {
+  RunResult r = testing::great_circle_result();
+  r.net->circuit.pop_back();
+  EXPECT_EQ(status_of(validate_written(r), "circuit"), Status::kFail);
+  r = testing::great_circle_result();
+  r.net->circuit[3] = r.net->circuit[0];  // one edge twice, another never
+  EXPECT_EQ(status_of(validate_written(r), "circuit"), Status::kFail);
+}
+
+TEST(Validate, PolylineNotJoinedToItsKnot) {
+  RunResult r = testing::great_circle_result();
+  r.net->edges[2].polyline.front() += Vec3(0.01, 0, 0);
+  EXPECT_EQ(status_of(validate_written(r), "joined"), Status::kFail);
+}
+
+TEST(Validate, RopeInsideTheObjectIsReported) {
+  RunResult r = testing::great_circle_result();
+  Polyline& line = r.net->edges[1].polyline;
+  line[line.size() / 2] *= 0.9;  // 5 cm deep on a 1 m sphere
+  const auto report = validate_written(r);
+  EXPECT_EQ(status_of(report, "penetration"), Status::kFail);
+}
+
+TEST(Validate, MirroredRotationIsReported) {
+  RunResult r = testing::great_circle_result();
+  std::swap(r.net->rotation[0][1], r.net->rotation[0][3]);
+  EXPECT_EQ(status_of(validate_written(r), "rotation"), Status::kFail);
+  r = testing::great_circle_result();
+  r.net->rotation[1][0] = {3, 1};  // lists a half-edge of the other knot
+  EXPECT_EQ(status_of(validate_written(r), "rotation"), Status::kFail);
+}
+
+TEST(Validate, KnotOutOfBalanceIsReported) {
+  RunResult r = testing::great_circle_result();
+  // Slide the north knot 0.1 along the +x circle, keeping every polyline joined to it.
+  RopeGraph& g = *r.net;
+  const double a = 0.2;
+  const Vec3 moved = 0.5 * Vec3(std::sin(a), 0, std::cos(a));
+  g.nodes[0] = moved;
+  g.edges[0].polyline.front() = moved;
+  g.edges[1].polyline.back() = moved;
+  g.edges[2].polyline.front() = moved;
+  g.edges[3].polyline.back() = moved;
+  const auto report = validate_written(r);
+  EXPECT_EQ(status_of(report, "balance"), Status::kFail);
+  r.completed.pop_back();  // not tightened: balance is not asked for
+  EXPECT_EQ(status_of(validate_written(r), "balance"), Status::kSkip);
+}
+
+TEST(Validate, HoistPlanChecks) {
+  RunResult r = testing::great_circle_result();
+  // A symmetric bridle on the sphere: anchors on the ±x circle at 60° from the pole would
+  // give slings steeper than 60°, so put them on the equator side at 50° latitude.
+  const double lat = 50 * M_PI / 180, rad = 0.5;
+  HoistPlan h;
+  h.center_of_gravity = Vec3::Zero();
+  h.mass_kg = 1000;
+  const Vec3 a1 = rad * Vec3(std::cos(lat), 0, std::sin(lat)), a2(-a1.x(), 0, a1.z());
+  // Sling angle 50° to the horizontal: lift point where the 50° line from a1 meets x = 0.
+  const double rise = a1.x() * std::tan(50 * M_PI / 180);
+  h.lift_point = Vec3(0, 0, a1.z() + rise);
+  h.anchors = {HoistAnchor{a1, 0}, HoistAnchor{a2, 1}};
+  const double weight = h.mass_kg * kGravity;
+  h.sling_tension_n = {weight / (2 * std::sin(50 * M_PI / 180)), weight / (2 * std::sin(50 * M_PI / 180))};
+  h.edge_tension_n.assign(4, {100.0, 100.0});
+  h.edge_stress_pa.assign(4, 1e6);
+  h.max_stress_pa = 1e6;
+  h.valid = true;
+  r.hoist = h;
+  // Anchors must lie on their edges' polylines: put them there.
+  auto& e0 = r.net->edges[0].polyline;
+  auto& e1 = r.net->edges[1].polyline;
+  e0.insert(e0.begin() + 40, a1);  // 40° from the pole on the +x circle
+  e1.insert(e1.end() - 41, a2);
+  const auto report = validate_written(r);
+  EXPECT_EQ(status_of(report, "hoist"), Status::kPass) << report.text();
+
+  RunResult bad = r;
+  bad.hoist->sling_tension_n[0] *= 1.1;  // hook not in balance
+  EXPECT_EQ(status_of(validate_written(bad), "hoist"), Status::kFail);
+  bad = r;
+  bad.hoist->edge_stress_pa[2] = 6e7;  // above nylon's limit
+  EXPECT_EQ(status_of(validate_written(bad), "hoist"), Status::kFail);
+  bad = r;
+  bad.hoist->lift_point.z() += 0.5;  // slings too steep
+  EXPECT_EQ(status_of(validate_written(bad), "hoist"), Status::kFail);
+}
+
+}  // namespace
+}  // namespace ropenet
