@@ -31,7 +31,20 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-set(ROPENET_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/meshes" CACHE PATH "Shared test meshes")
+# The shared test meshes live beside the project (../shared/meshes). A clone elsewhere (CI's
+# scratch clone, a temporary folder) finds them through ROPENET_MESH_DIR or the workplace path.
+set(_mesh_candidates "$ENV{ROPENET_MESH_DIR}" "${CMAKE_SOURCE_DIR}/../shared/meshes" "/work/shared/meshes")
+set(_mesh_dir "")
+foreach(_candidate IN LISTS _mesh_candidates)
+  if(_candidate AND EXISTS "${_candidate}/SOURCES.md" AND NOT _mesh_dir)
+    set(_mesh_dir "${_candidate}")
+  endif()
+endforeach()
+if(NOT _mesh_dir)
+  message(WARNING "shared test meshes not found (../shared/meshes); tests that read them will fail")
+  set(_mesh_dir "${CMAKE_SOURCE_DIR}/../shared/meshes")
+endif()
+set(ROPENET_MESH_DIR "${_mesh_dir}" CACHE PATH "Shared test meshes")
 
 # Warnings for our own code only.
 set(ROPENET_WARNINGS -Wall -Wextra -Wno-unused-parameter)
