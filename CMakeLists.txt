@@ -63,12 +63,20 @@ target_include_directories(ropenet_cgal PRIVATE src)
 target_link_libraries(ropenet_cgal PUBLIC ropenet_core PRIVATE CGAL::CGAL)
 # CGAL's headers are noisy; keep our warnings off there.
 
+# --- Embree ray casting (only src/backends/embree includes it) -------------------------------
+find_package(embree 3 REQUIRED)
+file(GLOB ROPENET_EMBREE_SOURCES CONFIGURE_DEPENDS src/backends/embree/*.cpp)
+add_library(ropenet_embree STATIC ${ROPENET_EMBREE_SOURCES})
+target_include_directories(ropenet_embree PRIVATE src)
+target_link_libraries(ropenet_embree PUBLIC ropenet_core PRIVATE embree)
+target_compile_options(ropenet_embree PRIVATE ${ROPENET_WARNINGS})
+
 # --- stages, report, pipeline --------------------------------------------------------------
 file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
-  src/intake/*.cpp src/report/*.cpp src/pipeline.cpp)
+  src/intake/*.cpp src/loops/*.cpp src/report/*.cpp src/backends/*.cpp src/pipeline.cpp)
 add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
 target_include_directories(ropenet_lib PRIVATE src)
-target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal nlohmann_json::nlohmann_json)
+target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree nlohmann_json::nlohmann_json)
 target_compile_options(ropenet_lib PRIVATE ${ROPENET_WARNINGS})
 target_compile_definitions(ropenet_lib PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
 

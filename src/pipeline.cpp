@@ -21,6 +21,14 @@ IntakeOptions intake_options(const RunOptions& o) {
   return io;
 }
 
+KeyLoopsOptions loops_options(const RunOptions& o) {
+  KeyLoopsOptions lo;
+  lo.sdf.threads = o.threads;
+  lo.segmentation.clusters = o.sdf_clusters;
+  lo.segmentation.smoothing = o.sdf_smoothing;
+  return lo;
+}
+
 // Runs one stage, timing it; `body` does the work and fills `result`.
 template <class Body>
 void run_stage(Stage stage, RunResult& result, Progress* progress, Body&& body) {
@@ -64,6 +72,10 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
   if (options.k1 < 1 || options.k2 < options.k1)
     throw UsageError("--k1 and --k2 must satisfy 1 <= k1 <= k2");
   if (!(options.rope_diameter_mm > 0)) throw UsageError("--rope-diameter-mm must be positive");
+  if (options.sdf_clusters < 2 || options.sdf_clusters > 20)
+    throw UsageError("--sdf-clusters must be between 2 and 20");
+  if (!(options.sdf_smoothing >= 0 && options.sdf_smoothing <= 10))
+    throw UsageError("--sdf-smoothing must be between 0 and 10");
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   result.input_path = input_path;
@@ -74,6 +86,13 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
       case Stage::kIntake:
         run_stage(stage, result, progress,
                   [&] { result.intake = compute_intake(input, intake_options(options), progress); });
+        break;
+      case Stage::kLoops:
+        run_stage(stage, result, progress, [&] {
+          result.loops = compute_key_loops(result.intake.surface, loops_options(options));
+          for (const std::string& note : result.loops->notes)
+            if (progress) progress->note(note);
+        });
         break;
       default:
         throw NotImplementedError(stage_name(stage));

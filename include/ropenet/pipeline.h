@@ -13,6 +13,7 @@
 #include "ropenet/core/rope_graph.h"
 #include "ropenet/intake/intake.h"
 #include "ropenet/intake/read_mesh.h"
+#include "ropenet/loops/key_loops.h"
 
 namespace ropenet {
 
@@ -34,6 +35,7 @@ struct RunResult {
   std::string input_path;              ///< as given, or "shape:NAME"
   RunOptions options;                  ///< as used
   IntakeResult intake;                 ///< surface, frame, units, mass
+  std::optional<KeyLoopsResult> loops; ///< key loops (unit frame) once that stage has run
   std::vector<Stage> completed;        ///< stages run to the end, in order
   std::optional<RopeGraph> net;        ///< the rope net once a stage has built one
   std::optional<HoistPlan> hoist;      ///< the hoisting plan once planned

@@ -70,6 +70,8 @@ json options_json(const RunOptions& o) {
           {"material", o.material},
           {"rope_diameter_mm", o.rope_diameter_mm},
           {"target_faces", o.target_faces},
+          {"sdf_clusters", o.sdf_clusters},
+          {"sdf_smoothing", o.sdf_smoothing},
           {"envelope", optional_number(o.envelope)},
           {"stop_after", stage_name(o.stop_after)},
           {"keep_intermediate", o.keep_intermediate}};
@@ -119,6 +121,27 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
           {"max_stress_pa", h.max_stress_pa},
           {"valid", h.valid},
           {"reinforcement_rounds", h.reinforcement_rounds}};
+}
+
+json key_loops_json(const KeyLoopsResult& loops, const Frame& frame) {
+  json out = json::array();
+  for (size_t i = 0; i < loops.loops.size(); ++i) {
+    const KeyLoop& l = loops.loops[i];
+    out.push_back({{"id", i},
+                   {"polyline", polyline_json(l.curve.points, frame)},
+                   {"length_unit", l.length},
+                   {"source", loop_source_name(l.source)}});
+  }
+  return out;
+}
+
+json key_loops_summary_json(const KeyLoopsResult& loops) {
+  return {{"segments", loops.segment_count},
+          {"boundary_cycles", loops.boundary_cycles},
+          {"sdf", loops.count(LoopSource::kSdf)},
+          {"fallback", loops.count(LoopSource::kFallback)},
+          {"reinforcement", loops.count(LoopSource::kReinforcement)},
+          {"notes", loops.notes}};
 }
 
 json metrics_json(const RunResult& r) {
@@ -241,6 +264,10 @@ std::string result_to_json(const RunResult& r) {
   if (r.net) add_net_json(j, *r.net, frame);
   if (r.hoist) j["hoist"] = hoist_json(*r.hoist, frame);
   j["metrics"] = metrics_json(r);
+  if (r.loops) {
+    j["key_loops"] = key_loops_json(*r.loops, frame);
+    j["key_loops_summary"] = key_loops_summary_json(*r.loops);
+  }
   json timings = json::object();
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
   timings["total"] = r.total_seconds;

@@ -1,7 +1,9 @@
 // The command line: exit codes and one-line messages (DESIGN §5).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "support/test_support.h"
 
@@ -62,6 +64,24 @@ TEST(Cli, StopAfterIntakeWritesAResult) {
   const auto v = run_cli("validate '" + out + "'");
   EXPECT_EQ(v.exit_code, 0) << v.out;
   EXPECT_NE(v.out.find("SKIP  net"), std::string::npos) << v.out;
+}
+
+TEST(Cli, StopAfterLoopsWritesClosedKeyLoopsInModelUnits) {
+  const std::string out = scratch_dir("cli") + "/torus";
+  const auto r = run_cli("run shape:torus --stop-after loops --target-faces 4000 -q -o '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ropenet::testing::read_file(out + "/ropenet.json"));
+  ASSERT_TRUE(j.contains("key_loops"));
+  ASSERT_GE(j["key_loops"].size(), 2u);
+  for (const auto& loop : j["key_loops"]) {
+    EXPECT_EQ(loop["source"], "fallback");  // a torus gives the segmentation nothing
+    EXPECT_EQ(loop["polyline"].front(), loop["polyline"].back());
+    EXPECT_GT(loop["length_unit"].get<double>(), 0.005);
+    // Model units: the torus spans 1 m, centred on the z axis, so no point is beyond 0.5 m.
+    for (const auto& p : loop["polyline"]) EXPECT_LT(std::hypot(p[0].get<double>(), p[1].get<double>()), 0.51);
+  }
+  EXPECT_EQ(j["completed_stages"].size(), 2u);
+  EXPECT_EQ(j["key_loops_summary"]["fallback"], j["key_loops"].size());
 }
 
 TEST(Cli, UnbuiltStageStopsTheRunWithExitFourAndNoOutput) {

@@ -34,6 +34,8 @@ struct RunOptions {
   std::uint64_t seed = 1;                ///< drives every random choice
   int threads = 0;                       ///< 0 = all hardware threads
   int target_faces = 20000;              ///< remeshing target (faces)
+  int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
+  double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)
   Stage stop_after = Stage::kAssembly;   ///< write what exists after this stage and stop
   bool keep_intermediate = false;        ///< keep key loops / curves in ropenet.json

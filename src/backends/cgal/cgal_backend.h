@@ -27,4 +27,12 @@ struct RemeshOptions {
 /// constrained (split but not flipped or smoothed) so creases survive.
 TriMesh isotropic_remesh(const TriMesh& mesh, const RemeshOptions& options);
 
+/// Segments of a mesh from per-face SDF values normalised to [0, 1]:
+/// CGAL::segmentation_from_sdf_values with `clusters` levels and graph-cut `smoothing`.
+std::vector<int> segment_sdf(const TriMesh& mesh, const std::vector<double>& sdf01, int clusters,
+                             double smoothing, int& segment_count);
+
+/// CGAL's own CGAL::sdf_values (post-processed, in [0, 1]), for comparison with ours.
+std::vector<double> reference_sdf(const TriMesh& mesh);
+
 }  // namespace ropenet::cgal

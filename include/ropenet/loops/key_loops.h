@@ -1,0 +1,70 @@
+// Key loops (paper §4.1): closed curves at the places a rope must hold — necks, forks,
+// branches — from the boundaries of an SDF segmentation; plus loops of our own where the
+// segmentation leaves the object free (primitives, handles, large uncut parts), which the
+// paper cannot do (its Fig. 33a). The rule is in docs/design-notes.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ropenet/core/mesh.h"
+#include "ropenet/core/surface_curve.h"
+#include "ropenet/loops/sdf_segmentation.h"
+
+namespace ropenet {
+
+enum class LoopSource { kSdf, kFallback, kReinforcement };
+const char* loop_source_name(LoopSource source);
+
+struct KeyLoop {
+  SurfaceCurve curve;            ///< closed curve on the surface (unit frame)
+  LoopSource source = LoopSource::kSdf;
+  double length = 0;             ///< unit frame
+  std::vector<int> left_faces;   ///< faces beside the loop on its left (outward normal × tangent)
+  std::vector<int> right_faces;  ///< faces beside the loop on its right
+};
+
+struct FallbackOptions {
+  bool enabled = true;
+  /// A part bounded by a single loop (a cap) holding more than this share of the surface is
+  /// "free": 4–6 curves from one loop cannot hold most of the object.
+  double cap_area_fraction = 0.5;
+  /// A cross-section is a waist when its length is at most this ratio of the longest section
+  /// on either side of it along the same axis.
+  double waist_ratio = 0.85;
+  int sections_per_axis = 41;    ///< candidate plane positions along each principal axis
+  int max_rounds = 8;            ///< rounds of "cut, find free parts, add loops"
+};
+
+struct KeyLoopsOptions {
+  SdfOptions sdf;
+  SegmentationOptions segmentation;
+  double min_length = 0.005;     ///< paper §4.1: shorter loops are noise (unit frame)
+  FallbackOptions fallback;
+};
+
+struct KeyLoopsResult {
+  std::vector<KeyLoop> loops;
+  int segment_count = 0;          ///< segments of the SDF segmentation
+  int boundary_cycles = 0;        ///< segment-boundary cycles before selection
+  std::vector<std::string> notes; ///< why fallback loops were added, or could not be
+  SdfResult sdf;                  ///< kept so a new clustering does not recompute it
+  Segmentation segmentation;
+  int count(LoopSource source) const;
+};
+
+/// SDF, segmentation, loop extraction and fallback loops.
+KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options = {});
+/// The same from an SDF already computed (only the clustering or the loop rules change).
+KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
+                                  const KeyLoopsOptions& options = {});
+
+/// Closed cross-sections of the mesh by the plane {p : normal·p = offset}, oriented so the
+/// side normal·p > offset lies on their left.
+std::vector<SurfaceCurve> plane_sections(const TriMesh& mesh, const MeshAdjacency& adj,
+                                         const Vec3& normal, double offset);
+
+/// Number of pieces the surface falls into when cut along the given closed curves.
+int pieces_after_cutting(const TriMesh& mesh, const std::vector<const SurfaceCurve*>& curves);
+
+}  // namespace ropenet
