@@ -27,6 +27,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
+include(CGAL_Eigen3_support)  # CGAL::Eigen3_support, for the heat method's solver
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -60,7 +61,7 @@ target_compile_options(ropenet_core PRIVATE ${ROPENET_WARNINGS})
 file(GLOB ROPENET_CGAL_SOURCES CONFIGURE_DEPENDS src/backends/cgal/*.cpp)
 add_library(ropenet_cgal STATIC ${ROPENET_CGAL_SOURCES})
 target_include_directories(ropenet_cgal PRIVATE src)
-target_link_libraries(ropenet_cgal PUBLIC ropenet_core PRIVATE CGAL::CGAL)
+target_link_libraries(ropenet_cgal PUBLIC ropenet_core PRIVATE CGAL::CGAL CGAL::Eigen3_support)
 # CGAL's headers are noisy; keep our warnings off there.
 
 # --- Embree ray casting (only src/backends/embree includes it) -------------------------------
@@ -73,7 +74,7 @@ target_compile_options(ropenet_embree PRIVATE ${ROPENET_WARNINGS})
 
 # --- stages, report, pipeline --------------------------------------------------------------
 file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
-  src/intake/*.cpp src/loops/*.cpp src/report/*.cpp src/backends/*.cpp src/pipeline.cpp)
+  src/intake/*.cpp src/loops/*.cpp src/field/*.cpp src/trace/*.cpp src/report/*.cpp src/backends/*.cpp src/pipeline.cpp)
 add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
 target_include_directories(ropenet_lib PRIVATE src)
 target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree nlohmann_json::nlohmann_json)

@@ -94,6 +94,24 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
             if (progress) progress->note(note);
         });
         break;
+      case Stage::kField:
+        run_stage(stage, result, progress, [&] {
+          result.field = compute_cross_field(result.intake.surface, result.loops->loops);
+          if (progress)
+            progress->note(std::to_string(result.field->singularities.size()) + " singularities");
+        });
+        break;
+      case Stage::kCurves:
+        run_stage(stage, result, progress, [&] {
+          TraceOptions to;
+          to.threads = options.threads;
+          result.curves = trace_assistant_curves(result.intake.surface, result.loops->loops,
+                                                 *result.field, to);
+          if (progress)
+            progress->note(std::to_string(result.curves->stats.kept) + " of " +
+                           std::to_string(result.curves->stats.traced) + " assistant curves kept");
+        });
+        break;
       default:
         throw NotImplementedError(stage_name(stage));
     }

@@ -13,7 +13,9 @@
 #include "ropenet/core/rope_graph.h"
 #include "ropenet/intake/intake.h"
 #include "ropenet/intake/read_mesh.h"
+#include "ropenet/field/cross_field.h"
 #include "ropenet/loops/key_loops.h"
+#include "ropenet/trace/assistant_curves.h"
 
 namespace ropenet {
 
@@ -36,6 +38,8 @@ struct RunResult {
   RunOptions options;                  ///< as used
   IntakeResult intake;                 ///< surface, frame, units, mass
   std::optional<KeyLoopsResult> loops; ///< key loops (unit frame) once that stage has run
+  std::optional<CrossField> field;     ///< the cross field on the surface's faces
+  std::optional<TraceResult> curves;   ///< assistant curves (unit frame)
   std::vector<Stage> completed;        ///< stages run to the end, in order
   std::optional<RopeGraph> net;        ///< the rope net once a stage has built one
   std::optional<HoistPlan> hoist;      ///< the hoisting plan once planned

@@ -23,6 +23,44 @@ int face_across_segment(const TriMesh& mesh, const MeshAdjacency& adj, const Sur
 
 }  // namespace
 
+std::vector<double> arc_lengths(const SurfaceCurve& c) {
+  std::vector<double> arc(c.points.size(), 0.0);
+  for (size_t i = 1; i < c.points.size(); ++i) arc[i] = arc[i - 1] + (c.points[i] - c.points[i - 1]).norm();
+  return arc;
+}
+
+std::pair<int, double> segment_at_arc(const SurfaceCurve& c, const std::vector<double>& arc, double s) {
+  const int n = c.num_segments();
+  const double total = arc.back();
+  if (n == 0) return {0, 0.0};
+  if (c.closed && total > 0) {
+    s = std::fmod(s, total);
+    if (s < 0) s += total;
+  }
+  s = std::clamp(s, 0.0, total);
+  const int i = std::clamp(int(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin()) - 1, 0, n - 1);
+  const double len = arc[i + 1] - arc[i];
+  return {i, len > 0 ? std::clamp((s - arc[i]) / len, 0.0, 1.0) : 0.0};
+}
+
+Vec3 point_at_arc(const SurfaceCurve& c, const std::vector<double>& arc, double s) {
+  const auto [i, t] = segment_at_arc(c, arc, s);
+  return c.points[i] + t * (c.points[i + 1] - c.points[i]);
+}
+
+std::vector<Vec3> smoothed_tangents(const SurfaceCurve& c, double reach) {
+  const std::vector<double> arc = arc_lengths(c);
+  const int n = c.num_segments();
+  const double r = c.closed ? std::min(reach, 0.25 * arc.back()) : reach;
+  std::vector<Vec3> t(n);
+  for (int i = 0; i < n; ++i) {
+    const double mid = 0.5 * (arc[i] + arc[i + 1]);
+    t[i] = point_at_arc(c, arc, mid + r) - point_at_arc(c, arc, mid - r);
+    if (t[i].norm() == 0) t[i] = c.points[i + 1] - c.points[i];
+  }
+  return t;
+}
+
 CurveFaceIndex::CurveFaceIndex(const TriMesh& mesh, const MeshAdjacency& adj,
                                const std::vector<const SurfaceCurve*>& curves)
     : by_face_(mesh.num_faces()) {

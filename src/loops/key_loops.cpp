@@ -71,6 +71,14 @@ KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
   result.segment_count = result.segmentation.segment_count;
   result.loops = loops_detail::sdf_boundary_loops(mesh, adj, result.segmentation,
                                                   options.min_length, result.boundary_cycles);
+  if (options.drop_bump_loops) {
+    int dropped = 0;
+    loops_detail::drop_bump_loops(mesh, adj, result.loops, dropped);
+    if (dropped > 0)
+      result.notes.push_back("dropped " + std::to_string(dropped) +
+                             " segmentation loop(s) around bumps (nothing for a rope to hold)");
+  }
+  if (options.planar_sdf_loops) loops_detail::replace_planar_loops(mesh, adj, result.loops);
   if (options.fallback.enabled)
     loops_detail::add_fallback_loops(mesh, adj, options, result.loops, result.notes);
   return result;

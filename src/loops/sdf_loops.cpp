@@ -1,5 +1,6 @@
 // Key loops from the boundaries of the SDF segmentation (paper §4.1).
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <unordered_map>
 
@@ -86,6 +87,37 @@ std::vector<KeyLoop> sdf_boundary_loops(const TriMesh& mesh, const MeshAdjacency
   std::vector<KeyLoop> loops;
   for (int i : kept) loops.push_back(make_key_loop(mesh, adj, curve_of_cycle(mesh, cycles[i]), LoopSource::kSdf));
   return loops;
+}
+
+void drop_bump_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops,
+                     int& dropped) {
+  dropped = 0;
+  const double total = surface_area(mesh);
+  std::vector<KeyLoop> kept;
+  for (KeyLoop& loop : loops) {
+    const FaceRegions parts = face_regions(mesh, adj, cut_edges(mesh, {&loop.curve}));
+    bool keep = parts.count != 2;  // around a handle (or a cut we cannot judge): keep
+    if (!keep) {
+      double area[2] = {0, 0};
+      for (int f = 0; f < mesh.num_faces(); ++f) area[parts.label[f]] += face_area(mesh, f);
+      const int small = area[0] <= area[1] ? 0 : 1;
+      // How far the small piece stands out of the loop's mean plane.
+      Vec3 centre = Vec3::Zero(), normal = Vec3::Zero();
+      const auto& pts = loop.curve.points;
+      for (size_t i = 0; i + 1 < pts.size(); ++i) centre += pts[i];
+      centre /= double(pts.size() - 1);
+      for (size_t i = 0; i + 1 < pts.size(); ++i) normal += (pts[i] - centre).cross(pts[i + 1] - centre);
+      normal.normalize();
+      double reach = 0;
+      for (int f = 0; f < mesh.num_faces(); ++f)
+        if (parts.label[f] == small)
+          for (int k = 0; k < 3; ++k) reach = std::max(reach, std::abs((mesh.corner(f, k) - centre).dot(normal)));
+      keep = area[small] >= 0.35 * total || reach >= 0.5 * loop.length / M_PI;
+    }
+    if (keep) kept.push_back(std::move(loop));
+    else ++dropped;
+  }
+  loops = std::move(kept);
 }
 
 }  // namespace ropenet::loops_detail

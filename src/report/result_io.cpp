@@ -144,6 +144,42 @@ json key_loops_summary_json(const KeyLoopsResult& loops) {
           {"notes", loops.notes}};
 }
 
+json cross_field_json(const CrossField& field, const Frame& frame) {
+  json singular = json::array();
+  for (const Singularity& s : field.singularities)
+    singular.push_back({{"vertex", s.vertex}, {"position", vec(frame.to_model(s.position))}, {"index", s.index}});
+  int constrained = 0;
+  for (char c : field.constrained) constrained += c;
+  return {{"energy", field.energy},
+          {"constrained_faces", constrained},
+          {"singularity_count", field.singularities.size()},
+          {"singularities", singular}};
+}
+
+json assistant_curves_json(const TraceResult& tr, const Frame& frame) {
+  json out = json::array();
+  for (size_t i = 0; i < tr.curves.size(); ++i) {
+    const AssistantCurve& c = tr.curves[i];
+    out.push_back({{"id", i},
+                   {"from_loop", c.from.loop},
+                   {"from_side", c.from.side},
+                   {"to_loop", c.to.loop},
+                   {"to_side", c.to.side},
+                   {"polyline", polyline_json(c.curve.points, frame)},
+                   {"length_unit", c.length}});
+  }
+  return out;
+}
+
+json trace_summary_json(const TraceResult& tr) {
+  const TraceStats& s = tr.stats;
+  return {{"seeds", s.seeds},     {"traced", s.traced},
+          {"kept", s.kept},       {"dropped_no_loop", s.no_loop},
+          {"dropped_self_crossing", s.self_crossing},
+          {"dropped_singularity", s.singularity},
+          {"dropped_stuck", s.stuck}};
+}
+
 json metrics_json(const RunResult& r) {
   const double length_unit = r.net ? r.net->total_length() : 0.0;
   const double m_per_unit_frame = r.intake.meters_per_unit / r.intake.frame.scale;
@@ -267,6 +303,12 @@ std::string result_to_json(const RunResult& r) {
   if (r.loops) {
     j["key_loops"] = key_loops_json(*r.loops, frame);
     j["key_loops_summary"] = key_loops_summary_json(*r.loops);
+  }
+  if (r.field) j["cross_field"] = cross_field_json(*r.field, frame);
+  if (r.curves) {
+    j["trace_summary"] = trace_summary_json(*r.curves);
+    if (r.options.stop_after == Stage::kCurves || r.options.keep_intermediate)
+      j["assistant_curves"] = assistant_curves_json(*r.curves, frame);
   }
   json timings = json::object();
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;

@@ -20,6 +20,17 @@ struct SurfaceCurve {
   const Polyline& polyline() const { return points; }
 };
 
+/// Cumulative arc length at each point (arc[0] = 0, arc.back() = length).
+std::vector<double> arc_lengths(const SurfaceCurve& c);
+/// Point at arc length s; on a closed curve s wraps around.
+Vec3 point_at_arc(const SurfaceCurve& c, const std::vector<double>& arc, double s);
+/// Segment index and parameter in [0, 1] at arc length s (wrapping on a closed curve).
+std::pair<int, double> segment_at_arc(const SurfaceCurve& c, const std::vector<double>& arc, double s);
+/// Tangent at each segment of a closed curve, as the chord between the points `reach` before
+/// and after the segment's middle (not unit length). Curves along mesh edges zig-zag by ±60°;
+/// this is the direction a rope along them would take.
+std::vector<Vec3> smoothed_tangents(const SurfaceCurve& c, double reach);
+
 /// Faces → the (curve, segment) pairs lying in them. A segment along a mesh edge is listed
 /// under both faces of that edge, so crossings on edges are found from either side.
 class CurveFaceIndex {

@@ -40,6 +40,10 @@ struct KeyLoopsOptions {
   SdfOptions sdf;
   SegmentationOptions segmentation;
   double min_length = 0.005;     ///< paper §4.1: shorter loops are noise (unit frame)
+  /// Drop segmentation loops around bumps (they cut off a small piece that hardly stands out).
+  bool drop_bump_loops = true;
+  /// Replace near-planar segmentation loops (zig-zagging along edges) by their plane section.
+  bool planar_sdf_loops = true;
   FallbackOptions fallback;
 };
 

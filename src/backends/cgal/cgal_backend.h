@@ -32,6 +32,10 @@ TriMesh isotropic_remesh(const TriMesh& mesh, const RemeshOptions& options);
 std::vector<int> segment_sdf(const TriMesh& mesh, const std::vector<double>& sdf01, int clusters,
                              double smoothing, int& segment_count);
 
+/// Geodesic distance of every vertex to the nearest source vertex (heat method, intrinsic
+/// Delaunay). Requires a closed manifold mesh.
+std::vector<double> geodesic_distances(const TriMesh& mesh, const std::vector<int>& sources);
+
 /// CGAL's own CGAL::sdf_values (post-processed, in [0, 1]), for comparison with ours.
 std::vector<double> reference_sdf(const TriMesh& mesh);
 

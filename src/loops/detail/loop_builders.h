@@ -16,6 +16,16 @@ std::vector<KeyLoop> sdf_boundary_loops(const TriMesh& mesh, const MeshAdjacency
                                         const Segmentation& segmentation, double min_length,
                                         int& cycles_found);
 
+/// Drops segmentation loops around bumps: loops that cut off less than 35% of the surface and
+/// whose piece stands out of the loop's plane by less than half the loop's diameter (a patch
+/// on a convex part is no place a rope can hold). Loops around handles are kept.
+void drop_bump_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops,
+                     int& dropped);
+
+/// Replaces near-planar segmentation loops (which zig-zag along mesh edges) by the plane
+/// section through them, when it follows the loop closely and crosses no other loop.
+void replace_planar_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops);
+
 /// A key loop from a closed surface curve: length and the faces on each side.
 KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurve curve,
                       LoopSource source);
