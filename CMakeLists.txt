@@ -72,12 +72,21 @@ target_include_directories(ropenet_embree PRIVATE src)
 target_link_libraries(ropenet_embree PUBLIC ropenet_core PRIVATE embree)
 target_compile_options(ropenet_embree PRIVATE ${ROPENET_WARNINGS})
 
+# --- GLPK, the MILP solver (only src/backends/milp includes it) --------------------------------
+find_library(GLPK_LIBRARY glpk REQUIRED)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+file(GLOB ROPENET_MILP_SOURCES CONFIGURE_DEPENDS src/backends/milp/*.cpp)
+add_library(ropenet_milp STATIC ${ROPENET_MILP_SOURCES})
+target_include_directories(ropenet_milp PRIVATE src ${GLPK_INCLUDE_DIR})
+target_link_libraries(ropenet_milp PRIVATE ${GLPK_LIBRARY})
+target_compile_options(ropenet_milp PRIVATE ${ROPENET_WARNINGS})
+
 # --- stages, report, pipeline --------------------------------------------------------------
 file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
-  src/intake/*.cpp src/loops/*.cpp src/field/*.cpp src/trace/*.cpp src/report/*.cpp src/backends/*.cpp src/pipeline.cpp)
+  src/intake/*.cpp src/loops/*.cpp src/field/*.cpp src/trace/*.cpp src/network/*.cpp src/report/*.cpp src/backends/*.cpp src/pipeline.cpp)
 add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
 target_include_directories(ropenet_lib PRIVATE src)
-target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree nlohmann_json::nlohmann_json)
+target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree ropenet_milp nlohmann_json::nlohmann_json)
 target_compile_options(ropenet_lib PRIVATE ${ROPENET_WARNINGS})
 target_compile_definitions(ropenet_lib PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
 

@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # Debian 12 packages the build and the tests need.
 DEB_PACKAGES := cmake g++ make ccache pkg-config \
   libeigen3-dev libcgal-dev libboost-dev libgmp-dev libmpfr-dev \
-  libembree-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libembree-dev libglpk-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
 
 .PHONY: demo test deps build clean
 

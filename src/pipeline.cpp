@@ -112,6 +112,24 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
                            std::to_string(result.curves->stats.traced) + " assistant curves kept");
         });
         break;
+      case Stage::kSelect:
+        run_stage(stage, result, progress, [&] {
+          SelectOptions so;
+          so.k1 = options.k1;
+          so.k2 = options.k2;
+          so.seed = options.seed;
+          SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves, so);
+          if (progress) {
+            progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " +
+                           std::to_string(sel.graph.num_edges()) + " rope edges from " +
+                           std::to_string(sel.stats.selected) + " of " + std::to_string(sel.stats.candidates) +
+                           " curves (" + std::to_string(sel.stats.rounds) + " solves)");
+            for (const std::string& r : sel.stats.relaxations) progress->note("relaxed: " + r);
+          }
+          result.net = std::move(sel.graph);
+          result.selection = sel.stats;
+        });
+        break;
       default:
         throw NotImplementedError(stage_name(stage));
     }

@@ -15,6 +15,7 @@
 #include "ropenet/intake/read_mesh.h"
 #include "ropenet/field/cross_field.h"
 #include "ropenet/loops/key_loops.h"
+#include "ropenet/network/select_curves.h"
 #include "ropenet/trace/assistant_curves.h"
 
 namespace ropenet {
@@ -40,6 +41,7 @@ struct RunResult {
   std::optional<KeyLoopsResult> loops; ///< key loops (unit frame) once that stage has run
   std::optional<CrossField> field;     ///< the cross field on the surface's faces
   std::optional<TraceResult> curves;   ///< assistant curves (unit frame)
+  std::optional<SelectStats> selection;  ///< figures of the curve selection
   std::vector<Stage> completed;        ///< stages run to the end, in order
   std::optional<RopeGraph> net;        ///< the rope net once a stage has built one
   std::optional<HoistPlan> hoist;      ///< the hoisting plan once planned

@@ -194,6 +194,28 @@ TriangleTree::Closest TriangleTree::closest_point(const Vec3& p) const {
   return best;
 }
 
+void TriangleTree::within_rec(int n, const Vec3& p, double r2, std::vector<int>& out) const {
+  const Node& node = nodes_[n];
+  if (node.box.squared_distance(p) > r2) return;
+  if (node.left < 0) {
+    for (int i = node.first; i < node.first + node.count; ++i) {
+      const int f = order_[i];
+      const Vec3 q = closest_point_on_triangle(p, mesh_.corner(f, 0), mesh_.corner(f, 1), mesh_.corner(f, 2));
+      if ((q - p).squaredNorm() <= r2) out.push_back(f);
+    }
+    return;
+  }
+  within_rec(node.left, p, r2, out);
+  within_rec(node.right, p, r2, out);
+}
+
+std::vector<int> TriangleTree::faces_within(const Vec3& p, double radius) const {
+  std::vector<int> out;
+  if (mesh_.num_faces() > 0) within_rec(0, p, radius * radius, out);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 double TriangleTree::distance(const Vec3& p) const {
   return std::sqrt(closest_point(p).squared_distance);
 }
@@ -259,6 +281,39 @@ std::optional<TriangleTree::Hit> TriangleTree::first_intersection(const Vec3& a,
     }
   }
   return best;
+}
+
+namespace {
+// Between two surface points, adds surface points until the chord between neighbours stays
+// within `tol` of the surface (a chord across a crease otherwise cuts the corner).
+void refine_on_surface(const TriangleTree& tree, const Vec3& a, const Vec3& b, double tol, int depth,
+                       Polyline& out) {
+  const Vec3 m = 0.5 * (a + b);
+  const Vec3 q = tree.closest_point(m).point;
+  if (depth > 0 && (q - m).norm() > tol) {
+    refine_on_surface(tree, a, q, tol, depth - 1, out);
+    out.push_back(q);
+    refine_on_surface(tree, q, b, tol, depth - 1, out);
+  }
+}
+}  // namespace
+
+Polyline lay_on_surface(const TriangleTree& tree, const Polyline& line, double step) {
+  if (line.size() < 2) return line;
+  const double tol = step / 50;
+  Polyline out = {line.front()};
+  for (size_t i = 1; i < line.size(); ++i) {
+    const Vec3 a = line[i - 1], b = line[i];
+    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+    Vec3 prev = a;
+    for (int k = 1; k <= pieces; ++k) {
+      const Vec3 next = k == pieces ? b : tree.closest_point(a + (b - a) * (double(k) / pieces)).point;
+      refine_on_surface(tree, prev, next, tol, 10, out);
+      out.push_back(next);
+      prev = next;
+    }
+  }
+  return out;
 }
 
 }  // namespace ropenet

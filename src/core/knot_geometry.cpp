@@ -31,7 +31,12 @@ Vec3 outward_normal(const TriangleTree& tree, const Vec3& p, double on_surface) 
     const Vec3 away = (p - c.point) / dist;
     return tree.inside(p) ? Vec3(-away) : away;
   }
-  return face_normal(tree.mesh(), c.face);
+  // On a vertex or an edge several faces are nearest at once; which one wins would depend on
+  // rounding, so their area-weighted mean normal is used.
+  const double slack = 1e-7 * tree.box().diagonal();
+  Vec3 n = Vec3::Zero();
+  for (int f : tree.faces_within(p, dist + slack)) n += face_normal_scaled(tree.mesh(), f);
+  return n.norm() > 0 ? Vec3(n.normalized()) : face_normal(tree.mesh(), c.face);
 }
 
 std::optional<std::array<HalfEdgeRef, 4>> rotation_from_geometry(const RopeGraph& graph, int node,

@@ -180,6 +180,20 @@ json trace_summary_json(const TraceResult& tr) {
           {"dropped_stuck", s.stuck}};
 }
 
+json selection_json(const SelectStats& s) {
+  return {{"candidates", s.candidates},         {"selected", s.selected},
+          {"ending_loops", s.ending_loops},     {"loop_nodes", s.loop_nodes},
+          {"crossing_nodes", s.crossing_nodes}, {"loop_crossings", s.loop_crossings},
+          {"clusters", s.clusters},             {"variables", s.variables},
+          {"rows", s.rows},                     {"rounds", s.rounds},
+          {"status", s.status},                 {"gap", s.gap},
+          {"solve_seconds", s.solve_seconds},   {"cluster_seconds", s.cluster_seconds},
+          {"relaxations", s.relaxations},       {"shared_cap_paths", s.shared_cap_paths},
+          {"paired_caps", s.paired_caps},
+          {"loops_left_out", s.loops_left_out},
+          {"length_before_tightening_unit", s.length_unit}};
+}
+
 json metrics_json(const RunResult& r) {
   const double length_unit = r.net ? r.net->total_length() : 0.0;
   const double m_per_unit_frame = r.intake.meters_per_unit / r.intake.frame.scale;
@@ -305,6 +319,7 @@ std::string result_to_json(const RunResult& r) {
     j["key_loops_summary"] = key_loops_summary_json(*r.loops);
   }
   if (r.field) j["cross_field"] = cross_field_json(*r.field, frame);
+  if (r.selection) j["selection"] = selection_json(*r.selection);
   if (r.curves) {
     j["trace_summary"] = trace_summary_json(*r.curves);
     if (r.options.stop_after == Stage::kCurves || r.options.keep_intermediate)

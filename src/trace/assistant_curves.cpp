@@ -314,7 +314,9 @@ TraceResult trace_assistant_curves(const TriMesh& mesh, const std::vector<KeyLoo
                                    const CrossField& field, const TraceOptions& options) {
   const Walker walker(mesh, loops, field, options);
   const double edge = mean_edge_length(mesh);
-  const double spacing = options.seed_spacing > 0 ? options.seed_spacing : edge;
+  // The paper spaces seeds by the mean edge length; half that gives the program more curves to
+  // pair at ports (chains through loops), which thin parts with few survivors need.
+  const double spacing = options.seed_spacing > 0 ? options.seed_spacing : 0.5 * edge;
   TraceResult result;
 
   struct Seed {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ropenet/core/mesh.h"
+#include "ropenet/core/polyline.h"
 
 namespace ropenet {
 
@@ -23,6 +24,9 @@ class TriangleTree {
   /// Nearest point of the surface to p.
   Closest closest_point(const Vec3& p) const;
   double distance(const Vec3& p) const;
+
+  /// Faces within `radius` of p (their nearest points), in increasing face order.
+  std::vector<int> faces_within(const Vec3& p, double radius) const;
 
   /// Generalized winding number at p: 1 inside a closed outward-oriented surface, 0 outside,
   /// fractional near holes. Exact up to rounding: a subtree whose box does not contain p is
@@ -52,12 +56,17 @@ class TriangleTree {
   void build_caps(int node);
   double winding_rec(int node, const Vec3& p) const;
   void closest_rec(int node, const Vec3& p, Closest& best) const;
+  void within_rec(int node, const Vec3& p, double r2, std::vector<int>& out) const;
 
   TriMesh mesh_;
   std::vector<int> order_;
   std::vector<Node> nodes_;
   std::vector<std::array<int, 2>> caps_;  ///< boundary half-edges (a, b) per node range
 };
+
+/// The polyline densified to `step` with every added point moved onto the nearest surface
+/// point, so chords that cut corners wrap them instead; its own points are kept.
+Polyline lay_on_surface(const TriangleTree& tree, const Polyline& line, double step);
 
 /// Closest point on triangle (a, b, c) to p.
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

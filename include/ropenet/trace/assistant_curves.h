@@ -16,9 +16,9 @@
 namespace ropenet {
 
 struct TraceOptions {
-  double seed_spacing = 0;         ///< along the loops, unit frame; 0 = mean edge length (paper)
+  double seed_spacing = 0;         ///< along the loops, unit frame; 0 = half the mean edge length
   double max_length = 3.0;         ///< longer curves reach no loop (unit frame; object size 1)
-  double singularity_radius = 0.5; ///< × mean edge length: closer to a singularity is "into it"
+  double singularity_radius = 0.25; ///< × mean edge length: closer to a singularity is "into it"
   int max_faces = 200000;          ///< faces one curve may cross before it is given up
   int threads = 0;                 ///< 0 = all cores; the curves do not depend on it
 };

@@ -1,0 +1,64 @@
+// From key loops and assistant curves to a rope net (paper §4.3, eqs. 2–9, Figs. 7–14):
+// the curve network (nodes at crossings and on the loops), the 0/1 program that picks the
+// curves — solved with GLPK and re-solved with cuts until the net is connected, which the
+// paper does not guarantee — and the post-processing: degree-2 nodes merged, each ending loop
+// closed with one or two extra knots, the rotation at every knot. The result is a connected
+// graph whose every knot has degree 4.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ropenet/core/rope_graph.h"
+#include "ropenet/loops/key_loops.h"
+#include "ropenet/trace/assistant_curves.h"
+
+namespace ropenet {
+
+struct SelectOptions {
+  int k1 = 2;                       ///< eq. (7): at least 2·k1 curves reach an ending loop
+  int k2 = 3;                       ///< eq. (7): at most 2·k2
+  double min_angle = 1.0471975511965976;  ///< eq. (8): θ = π/3
+  int max_clusters = 16;            ///< eq. (9): upper bound for the elbow rule
+  bool cluster = true;              ///< eq. (9) on/off
+  std::uint64_t seed = 1;           ///< k-means seeding
+  double time_limit_s = 5;          ///< per MILP solve; the best incumbent is kept
+  int max_cut_rounds = 30;          ///< connectivity cuts
+  int port_stride = 5;              ///< seeds per port where curves meet a loop
+  /// Prefer the shortest net instead of the longest (eq. 2 negated). Then only constraints
+  /// hold the net together; tests use it to see the connectivity cuts at work.
+  bool minimize_length = false;
+};
+
+struct SelectStats {
+  int candidates = 0;      ///< assistant curves in the program (ending-side ones removed)
+  int ending_loops = 0;
+  int loop_nodes = 0, crossing_nodes = 0, loop_crossings = 0;
+  int clusters = 0;        ///< rows of eq. (9)
+  int variables = 0, rows = 0;  ///< of the last program solved
+  int rounds = 0;          ///< solves (1 + connectivity cuts + relaxations)
+  double solve_seconds = 0;    ///< in GLPK, all rounds
+  double cluster_seconds = 0;  ///< Fréchet distances, MDS, k-means
+  double gap = 0;          ///< relative MIP gap of the last solve (0 = optimal)
+  std::string status;      ///< of the last solve
+  std::vector<std::string> relaxations;  ///< what had to be relaxed, in order
+  int selected = 0;        ///< curves chosen
+  int shared_cap_paths = 0;  ///< cap paths that run along another for a stretch (crowded caps)
+  int paired_caps = 0;       ///< ending loops too narrow for a knot, closed by paired paths
+  int loops_left_out = 0;    ///< key loops that could not take part (see relaxations)
+  double length_unit = 0;  ///< rope length before tightening, unit frame
+};
+
+struct SelectResult {
+  RopeGraph graph;                 ///< unit frame; rotation filled, circuit empty
+  std::vector<int> selected;       ///< indices into the trace result's curves
+  std::vector<char> active_loops;  ///< per key loop: part of the net (0: left out)
+  SelectStats stats;
+};
+
+/// Throws NoNetError (exit 4) with the reason when no connected 4-regular net can be built.
+SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& loops,
+                             const TraceResult& curves, const SelectOptions& options = {});
+
+}  // namespace ropenet

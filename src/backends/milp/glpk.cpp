@@ -1,0 +1,150 @@
+// GLPK behind milp::solve. GLPK calls abort() after its error hook returns, so the hook jumps
+// back to solve() instead (the documented way), which then frees GLPK's environment.
+#include <glpk.h>
+
+#include <chrono>
+#include <cmath>
+#include <csetjmp>
+#include <mutex>
+#include <stdexcept>
+
+#include "backends/milp/milp.h"
+
+namespace ropenet::milp {
+namespace {
+
+std::jmp_buf g_jump;       // where GLPK's error hook returns to
+std::mutex g_glpk_lock;    // GLPK's environment is per thread but its hook is global: one at a time
+
+void on_glpk_error(void*) { std::longjmp(g_jump, 1); }
+
+struct GapProbe {
+  double gap = 0;
+};
+
+void callback(glp_tree* tree, void* info) {
+  if (glp_ios_reason(tree) == GLP_IBINGO || glp_ios_reason(tree) == GLP_ISELECT) {
+    const double g = glp_ios_mip_gap(tree);
+    if (std::isfinite(g)) static_cast<GapProbe*>(info)->gap = g;
+  }
+}
+
+int bound_type(double lo, double hi) {
+  const bool has_lo = lo > -1e299, has_hi = hi < 1e299;
+  if (has_lo && has_hi) return lo == hi ? GLP_FX : GLP_DB;
+  if (has_lo) return GLP_LO;
+  if (has_hi) return GLP_UP;
+  return GLP_FR;
+}
+
+}  // namespace
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::kOptimal: return "optimal";
+    case Status::kFeasible: return "feasible (time limit)";
+    case Status::kInfeasible: return "infeasible";
+    case Status::kNoSolution: return "no solution found in time";
+    case Status::kError: return "error";
+  }
+  return "error";
+}
+
+void check(const Problem& p) {
+  const int n = static_cast<int>(p.variables.size());
+  if (n == 0) throw std::invalid_argument("MILP has no variables");
+  for (int j = 0; j < n; ++j) {
+    const Variable& v = p.variables[j];
+    if (!std::isfinite(v.objective)) throw std::invalid_argument("variable " + v.name + ": objective not finite");
+    if (std::isnan(v.lower) || std::isnan(v.upper) || v.lower > v.upper)
+      throw std::invalid_argument("variable " + v.name + ": bad bounds");
+  }
+  for (const Row& r : p.rows) {
+    if (std::isnan(r.lower) || std::isnan(r.upper) || r.lower > r.upper)
+      throw std::invalid_argument("row " + r.name + ": bad bounds");
+    std::vector<char> seen(n, 0);
+    for (const auto& [j, a] : r.terms) {
+      if (j < 0 || j >= n) throw std::invalid_argument("row " + r.name + ": variable index out of range");
+      if (!std::isfinite(a)) throw std::invalid_argument("row " + r.name + ": coefficient not finite");
+      if (seen[j]) throw std::invalid_argument("row " + r.name + ": variable listed twice");
+      seen[j] = 1;
+    }
+  }
+  if (!(p.time_limit_s > 0)) throw std::invalid_argument("MILP time limit must be positive");
+}
+
+Solution solve(const Problem& p) {
+  check(p);
+  const std::lock_guard<std::mutex> guard(g_glpk_lock);
+  const auto start = std::chrono::steady_clock::now();
+  Solution sol;
+  const int n = static_cast<int>(p.variables.size()), m = static_cast<int>(p.rows.size());
+  // Everything with a destructor is built before setjmp: a jump back must not skip one.
+  std::vector<int> ia = {0}, ja = {0};
+  std::vector<double> ar = {0};
+  for (int i = 0; i < m; ++i)
+    for (const auto& [j, a] : p.rows[i].terms) {
+      ia.push_back(i + 1);
+      ja.push_back(j + 1);
+      ar.push_back(a);
+    }
+  sol.x.resize(n);
+  GapProbe probe;
+  glp_prob* lp = nullptr;
+  glp_term_out(GLP_OFF);
+  glp_error_hook(on_glpk_error, nullptr);
+  if (setjmp(g_jump)) {
+    // GLPK failed inside: its environment is unusable, free it and report.
+    glp_free_env();
+    sol.status = Status::kError;
+    sol.message = "GLPK reported an internal error";
+    sol.x.clear();
+    return sol;
+  }
+  lp = glp_create_prob();
+  glp_set_obj_dir(lp, p.maximize ? GLP_MAX : GLP_MIN);
+  glp_add_cols(lp, n);
+  for (int j = 0; j < n; ++j) {
+    const Variable& v = p.variables[j];
+    glp_set_col_bnds(lp, j + 1, bound_type(v.lower, v.upper), v.lower, v.upper);
+    glp_set_obj_coef(lp, j + 1, v.objective);
+    if (v.integer) glp_set_col_kind(lp, j + 1, (v.lower == 0 && v.upper == 1) ? GLP_BV : GLP_IV);
+  }
+  if (m > 0) glp_add_rows(lp, m);
+  for (int i = 0; i < m; ++i)
+    glp_set_row_bnds(lp, i + 1, bound_type(p.rows[i].lower, p.rows[i].upper), p.rows[i].lower, p.rows[i].upper);
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+
+  glp_iocp parm;
+  glp_init_iocp(&parm);
+  parm.presolve = GLP_ON;
+  parm.tm_lim = static_cast<int>(std::min(p.time_limit_s * 1000.0, 2e9));
+  parm.mip_gap = p.relative_gap;
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.fp_heur = GLP_ON;
+  parm.cb_func = callback;
+  parm.cb_info = &probe;
+  const int rc = glp_intopt(lp, &parm);
+  const int status = glp_mip_status(lp);
+  if (status == GLP_OPT || status == GLP_FEAS) {
+    sol.status = (rc == 0 && status == GLP_OPT) ? Status::kOptimal : Status::kFeasible;
+    sol.objective = glp_mip_obj_val(lp);
+    for (int j = 0; j < n; ++j) sol.x[j] = glp_mip_col_val(lp, j + 1);
+    sol.gap = sol.status == Status::kOptimal ? 0.0 : probe.gap;
+  } else if (status == GLP_NOFEAS || rc == GLP_ENOPFS) {
+    sol.status = Status::kInfeasible;
+    sol.message = "no integer solution satisfies the constraints";
+  } else if (rc == GLP_ETMLIM) {
+    sol.status = Status::kNoSolution;
+    sol.message = "time limit reached before any integer solution";
+  } else {
+    sol.status = Status::kError;
+    sol.message = "glp_intopt returned " + std::to_string(rc);
+  }
+  glp_delete_prob(lp);
+  glp_error_hook(nullptr, nullptr);
+  sol.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sol;
+}
+
+}  // namespace ropenet::milp

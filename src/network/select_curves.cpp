@@ -1,0 +1,586 @@
+// The 0/1 program of paper §4.3 (eqs. 2–9) over the curve network, re-solved with cuts until
+// the chosen net is connected, then post-processed into a 4-regular rope graph.
+#include "ropenet/network/select_curves.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "backends/milp/milp.h"
+#include "network/detail/curve_network.h"
+#include "network/detail/ending_caps.h"
+#include "ropenet/core/aabb_tree.h"
+#include "ropenet/core/errors.h"
+#include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/union_find.h"
+#include "ropenet/network/clustering.h"
+
+namespace ropenet {
+namespace {
+
+using namespace network_detail;
+
+struct Relax {
+  bool angles = true;    // eq. (8) on
+  bool clusters = true;  // eq. (9) on
+  int k1 = 2;            // eq. (7) lower bound
+};
+
+// Every end of a candidate at a loop node: (node, side, candidate).
+struct End {
+  int node, side, candidate;
+};
+
+std::vector<End> candidate_ends(const CurveNetwork& net) {
+  std::vector<End> ends;
+  for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) {
+    ends.push_back({net.candidates[c].start_node, net.candidates[c].start_side, c});
+    ends.push_back({net.candidates[c].end_node, net.candidates[c].end_side, c});
+  }
+  return ends;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> network_detail::similar_curve_groups(const CurveNetwork& net,
+                                                                   const SelectOptions& opt) {
+  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> by_side;  // → (candidate, reversed)
+  for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) {
+    const Candidate& cd = net.candidates[c];
+    by_side[{cd.start_loop, cd.start_side}].push_back({c, false});
+    if (!(cd.end_loop == cd.start_loop && cd.end_side == cd.start_side))
+      by_side[{cd.end_loop, cd.end_side}].push_back({c, true});
+  }
+  std::vector<std::vector<int>> groups;
+  for (const auto& [key, members] : by_side) {
+    if (members.size() < 2) continue;
+    std::vector<Polyline> shapes;
+    for (const auto& [c, rev] : members)
+      shapes.push_back(rev ? reversed(net.candidates[c].polyline) : net.candidates[c].polyline);
+    const std::uint64_t seed = opt.seed * 1000003ull + key.first * 2 + (key.second > 0);
+    const std::vector<int> label = cluster_curves(shapes, opt.max_clusters, seed);
+    std::map<int, std::vector<int>> clusters;
+    for (size_t i = 0; i < members.size(); ++i) clusters[label[i]].push_back(members[i].first);
+    for (auto& [l, group] : clusters) {
+      std::sort(group.begin(), group.end());
+      group.erase(std::unique(group.begin(), group.end()), group.end());
+      if (group.size() >= 2) groups.push_back(group);
+    }
+  }
+  return groups;
+}
+
+namespace {
+
+// The program of eqs. (2)–(9) plus connectivity cuts.
+struct Model {
+  milp::Problem problem;
+  int curve_vars = 0;
+};
+
+Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
+                  const std::vector<std::vector<int>>& cuts, const Relax& relax, const SelectOptions& opt) {
+  Model m;
+  milp::Problem& p = m.problem;
+  p.maximize = true;
+  p.time_limit_s = opt.time_limit_s;
+  for (const Candidate& c : net.candidates)
+    p.add_variable({0, 1, opt.minimize_length ? -c.length : c.length, true,
+                    "curve" + std::to_string(c.trace_index)});  // eq. (2)
+  m.curve_vars = static_cast<int>(net.candidates.size());
+
+  // Coefficients per node and side: a curve with both ends at one node counts twice.
+  std::map<int, std::map<int, std::map<int, double>>> at_node;  // node → side → candidate → count
+  for (const End& e : candidate_ends(net)) at_node[e.node][e.side][e.candidate] += 1;
+  auto terms_of = [](const std::map<int, double>& m, double sign) {
+    std::vector<std::pair<int, double>> t;
+    for (const auto& [c, k] : m) t.push_back({c, sign * k});
+    return t;
+  };
+  std::map<int, std::vector<std::pair<int, double>>> ending_sum;  // loop → terms
+  for (const auto& [node, sides] : at_node) {
+    const int loop = net.nodes[node].loop[0];
+    const auto plus = sides.count(+1) ? sides.at(+1) : std::map<int, double>{};
+    const auto minus = sides.count(-1) ? sides.at(-1) : std::map<int, double>{};
+    if (net.ending_side[loop] == 0) {
+      // eq. (5): as many from each side, at most one.
+      std::map<int, double> diff = plus;
+      for (const auto& [c, k] : minus) diff[c] -= k;
+      std::vector<std::pair<int, double>> balance;
+      for (const auto& [c, k] : diff)
+        if (k != 0) balance.push_back({c, k});
+      if (!balance.empty()) p.add_row({balance, 0, 0, "balance@" + std::to_string(node)});
+      if (!plus.empty()) p.add_row({terms_of(plus, 1), -1e300, 1, "one+@" + std::to_string(node)});
+      if (!minus.empty()) p.add_row({terms_of(minus, 1), -1e300, 1, "one-@" + std::to_string(node)});
+    } else {
+      // eq. (6): an ending-loop node takes at most one curve (degree 2 or 3 before the cap).
+      const auto& open = net.ending_side[loop] > 0 ? minus : plus;
+      if (!open.empty()) p.add_row({terms_of(open, 1), -1e300, 1, "end@" + std::to_string(node)});
+      for (const auto& [c, k] : open) ending_sum[loop].push_back({c, k});
+    }
+  }
+  // Spread on ending loops: of nodes closer than length / (2·k2 + 2), at most one is used, so
+  // the 2k nodes a cap joins lie around the loop, not crowded on one side of it.
+  std::map<int, std::vector<std::pair<double, int>>> ending_nodes;  // loop → (arc, node)
+  for (const auto& [node, sides] : at_node) {
+    const int loop = net.nodes[node].loop[0];
+    if (net.ending_side[loop] != 0) ending_nodes[loop].push_back({net.nodes[node].arc[0], node});
+  }
+  for (auto& [loop, nodes] : ending_nodes) {
+    const double length = net.loop_lengths[loop], window = length / (2 * opt.k2 + 2);
+    const int open_side = -net.ending_side[loop];
+    std::sort(nodes.begin(), nodes.end());
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      std::map<int, double> members;
+      for (size_t j = 0; j < nodes.size(); ++j) {
+        double d = nodes[j].first - nodes[i].first;
+        if (d < 0) d += length;
+        if (d >= window) continue;
+        const auto& sides = at_node.at(nodes[j].second);
+        if (sides.count(open_side))
+          for (const auto& [c, k] : sides.at(open_side)) members[c] += k;
+      }
+      if (members.size() >= 2) p.add_row({terms_of(members, 1), -1e300, 1, "spread"});
+    }
+  }
+  // eq. (7): 2k curves reach each ending loop, k1 ≤ k ≤ k2.
+  for (int l = 0; l < static_cast<int>(net.ending_side.size()); ++l) {
+    if (net.ending_side[l] == 0) continue;
+    const int k = p.add_variable({double(relax.k1), double(opt.k2), 0, true, "k" + std::to_string(l)});
+    std::map<int, double> sum;
+    for (const auto& [c, a] : ending_sum[l]) sum[c] += a;
+    std::vector<std::pair<int, double>> t;
+    for (const auto& [c, a] : sum) t.push_back({c, a});
+    t.push_back({k, -2});
+    p.add_row({t, 0, 0, "ending" + std::to_string(l)});
+  }
+  // eq. (8): of two curves crossing at less than θ, at most one.
+  if (relax.angles) {
+    std::set<std::pair<int, int>> pairs;
+    for (const Crossing& x : net.crossings)
+      if (x.angle < opt.min_angle) pairs.insert({x.curve[0], x.curve[1]});
+    for (const auto& [a, b] : pairs) p.add_row({{{a, 1}, {b, 1}}, -1e300, 1, "angle"});
+  }
+  // eq. (9): at most one curve of a cluster of similar curves.
+  if (relax.clusters)
+    for (const auto& group : clusters) {
+      std::vector<std::pair<int, double>> t;
+      for (int c : group) t.push_back({c, 1});
+      p.add_row({t, -1e300, 1, "cluster"});
+    }
+  // Connectivity cuts: at least one curve joining each cut-off part to the rest.
+  for (const auto& cut : cuts) {
+    std::vector<std::pair<int, double>> t;
+    for (int c : cut) t.push_back({c, 1});
+    p.add_row({t, 1, 1e300, "connect"});
+  }
+  return m;
+}
+
+// Parts of the net (by loop) given a selection; loops are joined by chosen curves, by loop
+// crossings, and by crossings of two chosen curves.
+UnionFind components(const CurveNetwork& net, int loops, const std::vector<char>& chosen) {
+  UnionFind sets(loops);  // loops left out stay single; callers look at active loops only
+  for (const Node& n : net.nodes)
+    if (n.kind == NodeKind::kLoopCrossing) sets.unite(n.loop[0], n.loop[1]);
+  for (size_t c = 0; c < net.candidates.size(); ++c)
+    if (chosen[c]) sets.unite(net.candidates[c].start_loop, net.candidates[c].end_loop);
+  for (const Crossing& x : net.crossings)
+    if (chosen[x.curve[0]] && chosen[x.curve[1]])
+      sets.unite(net.candidates[x.curve[0]].start_loop, net.candidates[x.curve[1]].start_loop);
+  return sets;
+}
+
+// Candidates that would join part `root` to the rest: first those with an end in each (a
+// strong cut); if there are none, also those touching the other part through a curve they
+// cross (weaker, but it never forbids a connection made at a crossing).
+std::vector<int> joining_candidates(const CurveNetwork& net, UnionFind& sets, int root) {
+  const int nc = static_cast<int>(net.candidates.size());
+  std::vector<int> direct;
+  for (int c = 0; c < nc; ++c) {
+    const bool a = sets.find(net.candidates[c].start_loop) == root, b = sets.find(net.candidates[c].end_loop) == root;
+    if (a != b) direct.push_back(c);
+  }
+  if (!direct.empty()) return direct;
+  std::vector<std::set<int>> touches(nc);
+  for (int c = 0; c < nc; ++c)
+    touches[c] = {sets.find(net.candidates[c].start_loop), sets.find(net.candidates[c].end_loop)};
+  for (const Crossing& x : net.crossings) {
+    const auto a = touches[x.curve[0]], b = touches[x.curve[1]];
+    touches[x.curve[0]].insert(b.begin(), b.end());
+    touches[x.curve[1]].insert(a.begin(), a.end());
+  }
+  std::vector<int> out;
+  for (int c = 0; c < nc; ++c)
+    if (touches[c].count(root) && touches[c].size() > 1) out.push_back(c);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The rope graph of a selection.
+
+struct KnotOnCurve {
+  double at;
+  int knot;
+};
+
+// Piece of an open polyline between arc positions s0 < s1, its ends at p0 and p1 exactly.
+Polyline piece(const Polyline& line, const std::vector<double>& arc, double s0, double s1,
+               const Vec3& p0, const Vec3& p1) {
+  Polyline out = {p0};
+  for (size_t i = 0; i < line.size(); ++i)
+    if (arc[i] > s0 && arc[i] < s1) out.push_back(line[i]);
+  out.push_back(p1);
+  return out;
+}
+
+// Piece of a closed polyline from arc s0 forward to arc s1 (wrapping).
+Polyline loop_piece(const SurfaceCurve& c, const std::vector<double>& arc, double s0, double s1,
+                    const Vec3& p0, const Vec3& p1) {
+  const double total = arc.back();
+  Polyline out = {p0};
+  if (s1 <= s0) s1 += total;
+  for (int lap = 0; lap < 2; ++lap)
+    for (size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const double s = arc[i] + lap * total;
+      if (s > s0 && s < s1) out.push_back(c.points[i]);
+    }
+  out.push_back(p1);
+  return out;
+}
+
+class GraphBuilder {
+ public:
+  GraphBuilder(const TriMesh& mesh, const std::vector<KeyLoop>& loops, const CurveNetwork& net,
+               const std::vector<char>& chosen)
+      : mesh_(mesh), loops_(loops), net_(net), chosen_(chosen), tree_(mesh), edge_(mean_edge_length(mesh)),
+        node_knot_(net.nodes.size(), -1), on_loop_(loops.size()) {}
+
+  int shared_cap_paths = 0;  ///< filled by build()
+  int paired_caps = 0;
+
+  RopeGraph build() {
+    place_knots();
+    add_loop_edges();
+    add_curve_edges();
+    add_caps();
+    lay_edges_on_surface();
+    add_rotation();
+    return std::move(graph_);
+  }
+
+ private:
+  int knot_at(int node) {
+    if (node_knot_[node] < 0) {
+      node_knot_[node] = graph_.num_nodes();
+      graph_.nodes.push_back(net_.nodes[node].position);
+    }
+    return node_knot_[node];
+  }
+
+  void place_knots() {
+    for (size_t n = 0; n < net_.nodes.size(); ++n) {
+      const Node& node = net_.nodes[n];
+      if (node.kind == NodeKind::kLoopCrossing) {
+        const int k = knot_at(static_cast<int>(n));
+        on_loop_[node.loop[0]].push_back({node.arc[0], k});
+        on_loop_[node.loop[1]].push_back({node.arc[1], k});
+      }
+    }
+    std::set<int> loop_nodes;
+    for (size_t c = 0; c < net_.candidates.size(); ++c)
+      if (chosen_[c]) {
+        loop_nodes.insert(net_.candidates[c].start_node);
+        loop_nodes.insert(net_.candidates[c].end_node);
+      }
+    for (int n : loop_nodes) on_loop_[net_.nodes[n].loop[0]].push_back({net_.nodes[n].arc[0], knot_at(n)});
+  }
+
+  void add_loop_edges() {
+    for (size_t l = 0; l < loops_.size(); ++l) {
+      auto& knots = on_loop_[l];
+      if (knots.empty()) continue;
+      std::sort(knots.begin(), knots.end(), [](const KnotOnCurve& a, const KnotOnCurve& b) { return a.at < b.at; });
+      const SurfaceCurve& c = loops_[l].curve;
+      const std::vector<double> arc = arc_lengths(c);
+      const EdgeKind kind = loops_[l].source == LoopSource::kReinforcement ? EdgeKind::kReinforcement : EdgeKind::kKeyLoop;
+      for (size_t i = 0; i < knots.size(); ++i) {
+        const KnotOnCurve& a = knots[i];
+        const KnotOnCurve& b = knots[(i + 1) % knots.size()];
+        RopeEdge e;
+        e.ends = {a.knot, b.knot};
+        e.polyline = loop_piece(c, arc, a.at, b.at, graph_.nodes[a.knot], graph_.nodes[b.knot]);
+        e.kind = kind;
+        graph_.edges.push_back(std::move(e));
+      }
+    }
+  }
+
+  void add_curve_edges() {
+    std::vector<std::vector<KnotOnCurve>> along(net_.candidates.size());
+    for (const Crossing& x : net_.crossings)
+      if (chosen_[x.curve[0]] && chosen_[x.curve[1]]) {
+        const int k = knot_at(x.node);
+        along[x.curve[0]].push_back({x.at[0], k});
+        along[x.curve[1]].push_back({x.at[1], k});
+      }
+    for (size_t c = 0; c < net_.candidates.size(); ++c) {
+      if (!chosen_[c]) continue;
+      const Candidate& cd = net_.candidates[c];
+      auto knots = along[c];
+      knots.push_back({0.0, node_knot_[cd.start_node]});
+      knots.push_back({cd.length, node_knot_[cd.end_node]});
+      std::sort(knots.begin(), knots.end(), [](const KnotOnCurve& a, const KnotOnCurve& b) { return a.at < b.at; });
+      for (size_t i = 0; i + 1 < knots.size(); ++i) {
+        RopeEdge e;
+        e.ends = {knots[i].knot, knots[i + 1].knot};
+        e.polyline = piece(cd.polyline, cd.arc, knots[i].at, knots[i + 1].at, graph_.nodes[e.ends[0]],
+                           graph_.nodes[e.ends[1]]);
+        e.kind = EdgeKind::kAssistant;
+        graph_.edges.push_back(std::move(e));
+      }
+    }
+  }
+
+  // Ending loops: their knots that took a curve get the cap (Fig. 14).
+  void add_caps() {
+    const MeshAdjacency adj(mesh_);
+    for (size_t l = 0; l < loops_.size(); ++l) {
+      const int side = net_.ending_side[l];
+      if (side == 0) continue;
+      std::vector<KnotOnCurve> open;
+      for (const KnotOnCurve& k : on_loop_[l])
+        if (degree_of(k.knot) == 3) open.push_back(k);
+      if (open.empty()) continue;
+      std::sort(open.begin(), open.end(), [](const KnotOnCurve& a, const KnotOnCurve& b) { return a.at < b.at; });
+      std::vector<Vec3> points;
+      for (const KnotOnCurve& k : open) points.push_back(graph_.nodes[k.knot]);
+      const Cap cap = build_cap(mesh_, adj, tree_, loops_, static_cast<int>(l), side, points);
+      shared_cap_paths += cap.shared_paths;
+      paired_caps += cap.paired;
+      const int first_cap_knot = graph_.num_nodes();
+      for (const Vec3& p : cap.knots) graph_.nodes.push_back(p);
+      for (const CapPath& path : cap.paths) {
+        RopeEdge e;
+        const int from = path.from_node >= 0 ? open[path.from_node].knot : first_cap_knot + path.from_knot;
+        const int to = path.to_knot >= 0 ? first_cap_knot + path.to_knot : open[path.to_node].knot;
+        e.ends = {from, to};
+        e.polyline = path.polyline;
+        e.polyline.front() = graph_.nodes[from];
+        e.polyline.back() = graph_.nodes[to];
+        // Paths run along mesh edges but join the loop by a chord: lay it on the surface.
+        e.polyline = lay_on_surface(tree_, e.polyline, 0.25 * edge_);
+        e.kind = EdgeKind::kEnding;
+        graph_.edges.push_back(std::move(e));
+      }
+    }
+  }
+
+  // Every polyline point is on the surface, but a chord between two of them can cut a thin
+  // rim or a crease (ports' chords, cap paths): refine such chords onto the surface, then
+  // make sure no rope point is left inside the object.
+  void lay_edges_on_surface() {
+    for (RopeEdge& e : graph_.edges) e.polyline = lay_on_surface(tree_, e.polyline, 0.5 * edge_);
+    for (size_t i = 0; i < graph_.edges.size(); ++i) {
+      double deepest = 0;
+      for (const Vec3& p : densify(graph_.edges[i].polyline, 2e-3)) {
+        const double d = tree_.distance(p);
+        if (d > 1e-3 && d > deepest && tree_.inside(p)) deepest = d;
+      }
+      if (deepest > 0)
+        throw NoNetError("internal: rope edge " + std::to_string(i) + " (" + edge_kind_name(graph_.edges[i].kind) +
+                         ") passes " + std::to_string(deepest) + " into the object");
+    }
+  }
+
+  int degree_of(int knot) const {
+    int d = 0;
+    for (const RopeEdge& e : graph_.edges) d += (e.ends[0] == knot) + (e.ends[1] == knot);
+    return d;
+  }
+
+  void add_rotation() {
+    const TriangleTree& tree = tree_;
+    const auto incident = incident_halfedges(graph_);
+    for (int n = 0; n < graph_.num_nodes(); ++n) {
+      if (incident[n].size() != 4)
+        throw NoNetError("internal: knot " + std::to_string(n) + " has " + std::to_string(incident[n].size()) +
+                         " rope edges after selection");
+      const Vec3 normal = outward_normal(tree, graph_.nodes[n], 2e-3);
+      const auto rot = rotation_from_geometry(graph_, n, normal, 0.01);
+      if (!rot) {
+        std::string kinds;
+        for (const HalfEdgeRef& h : incident[n]) {
+          const Vec3 d = halfedge_direction(graph_, h, 0.01);
+          kinds += std::string(" ") + edge_kind_name(graph_.edges[h.edge].kind) + "(" +
+                   std::to_string(d.x()).substr(0, 5) + "," + std::to_string(d.y()).substr(0, 5) + "," +
+                   std::to_string(d.z()).substr(0, 5) + ")";
+        }
+        throw NoNetError("two rope edges leave knot " + std::to_string(n) + " in the same direction:" + kinds);
+      }
+      graph_.rotation.push_back(*rot);
+    }
+  }
+
+  const TriMesh& mesh_;
+  const std::vector<KeyLoop>& loops_;
+  const CurveNetwork& net_;
+  const std::vector<char>& chosen_;
+  TriangleTree tree_;
+  double edge_;
+  std::vector<int> node_knot_;
+  std::vector<std::vector<KnotOnCurve>> on_loop_;
+  RopeGraph graph_;
+};
+
+
+// Candidate ends per active loop: how much a loop can take part in the net.
+std::vector<int> ends_per_loop(const CurveNetwork& net, int loops) {
+  std::vector<int> ends(loops, 0);
+  for (const Candidate& c : net.candidates) {
+    ++ends[c.start_loop];
+    ++ends[c.end_loop];
+  }
+  return ends;
+}
+
+// Why a selection failed, and which loops leaving out might help.
+struct SelectionFailure {
+  std::string reason;
+  std::vector<int> drop;  // loops to leave out (empty: nothing to try)
+};
+
+// Solves the program with the relaxation ladder and connectivity cuts; the chosen curves.
+std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
+                                  const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
+                                  SelectStats& st, SelectionFailure& failure) {
+  const std::vector<std::pair<std::string, void (*)(Relax&)>> ladder = {
+      {"dropped the angle constraints (8)", [](Relax& r) { r.angles = false; }},
+      {"dropped the clustering constraints (9)", [](Relax& r) { r.clusters = false; }},
+      {"allowed ending loops with 2 curves (k1 = 1)", [](Relax& r) { r.k1 = 1; }},
+  };
+  const int nl = static_cast<int>(net.active.size());
+  std::vector<std::vector<int>> cuts;
+  std::vector<char> chosen(net.candidates.size(), 0);
+  for (int round = 0; round <= opt.max_cut_rounds + static_cast<int>(ladder.size()); ++round) {
+    const Model model = build_model(net, clusters, cuts, relax, opt);
+    st.variables = static_cast<int>(model.problem.variables.size());
+    st.rows = static_cast<int>(model.problem.rows.size());
+    const milp::Solution sol = net.candidates.empty() && model.problem.variables.empty()
+                                   ? milp::Solution{milp::Status::kOptimal, {}, 0, 0, 0, ""}
+                                   : milp::solve(model.problem);
+    ++st.rounds;
+    st.solve_seconds += sol.seconds;
+    st.status = milp::status_name(sol.status);
+    st.gap = sol.gap;
+    if (sol.status == milp::Status::kError) {
+      failure = {"curve selection: " + sol.message, {}};
+      return {};
+    }
+    if (sol.status == milp::Status::kInfeasible || sol.status == milp::Status::kNoSolution) {
+      if (next_relaxation < ladder.size()) {
+        ladder[next_relaxation].second(relax);
+        st.relaxations.push_back(ladder[next_relaxation].first);
+        ++next_relaxation;
+        continue;
+      }
+      // Leave out the loop that can take the least part.
+      const std::vector<int> ends = ends_per_loop(net, nl);
+      int weakest = -1;
+      for (int l = 0; l < nl; ++l)
+        if (net.active[l] && (weakest < 0 || ends[l] < ends[weakest])) weakest = l;
+      failure = {"curve selection is infeasible (" + sol.message + ")", {weakest}};
+      return {};
+    }
+    for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) chosen[c] = sol.x[c] > 0.5;
+    UnionFind sets = components(net, nl, chosen);
+    std::map<int, std::vector<int>> parts;  // root → active loops
+    for (int l = 0; l < nl; ++l)
+      if (net.active[l]) parts[sets.find(l)].push_back(l);
+    if (parts.size() <= 1) return chosen;
+    for (const auto& [root, members] : parts) {
+      std::vector<int> cut = joining_candidates(net, sets, root);
+      if (cut.empty()) {
+        failure = {"key loops " + std::to_string(members.front()) + "… cannot be joined to the rest", members};
+        return {};
+      }
+      cuts.push_back(std::move(cut));
+    }
+  }
+  failure = {"no connected net after " + std::to_string(st.rounds) + " solves", {}};
+  return {};
+}
+
+}  // namespace
+
+SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& loops,
+                             const TraceResult& trace, const SelectOptions& opt) {
+  if (loops.empty()) throw NoNetError("no key loop to build a net on");
+  const int nl = static_cast<int>(loops.size());
+  std::vector<char> active(nl, 1);
+  SelectResult result;
+  SelectStats& st = result.stats;
+  Relax relax;
+  relax.k1 = opt.k1;
+  size_t next_relaxation = 0;
+  // Relaxations in order (docs/design-notes.md); as a last resort a loop that cannot take
+  // part is left out of the net, and the program is built again without it.
+  for (;;) {
+    const CurveNetwork net = build_curve_network(mesh, loops, trace, opt.port_stride, active);
+    st.candidates = static_cast<int>(net.candidates.size());
+    st.ending_loops = st.loop_nodes = st.crossing_nodes = st.loop_crossings = 0;
+    for (int s : net.ending_side) st.ending_loops += s != 0;
+    for (const Node& n : net.nodes) {
+      st.loop_nodes += n.kind == NodeKind::kLoopNode;
+      st.crossing_nodes += n.kind == NodeKind::kCurveCrossing;
+      st.loop_crossings += n.kind == NodeKind::kLoopCrossing;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<std::vector<int>> clusters =
+        opt.cluster ? similar_curve_groups(net, opt) : std::vector<std::vector<int>>{};
+    st.cluster_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st.clusters = static_cast<int>(clusters.size());
+    SelectionFailure failure;
+    const std::vector<char> chosen = solve_connected(net, clusters, opt, relax, next_relaxation, st, failure);
+    if (chosen.empty() && !failure.reason.empty()) {
+      const int remaining = static_cast<int>(std::count(active.begin(), active.end(), 1));
+      if (failure.drop.empty() || remaining - static_cast<int>(failure.drop.size()) < 1)
+        throw NoNetError(failure.reason);
+      for (int l : failure.drop) {
+        active[l] = 0;
+        st.relaxations.push_back("left out key loop " + std::to_string(l) + " (" + failure.reason + ")");
+      }
+      continue;
+    }
+    result.selected.clear();
+    st.selected = 0;
+    for (size_t c = 0; c < net.candidates.size(); ++c)
+      if (chosen[c]) {
+        result.selected.push_back(net.candidates[c].trace_index);
+        ++st.selected;
+      }
+    GraphBuilder builder(mesh, loops, net, chosen);
+    try {
+      result.graph = builder.build();
+    } catch (const CapError& e) {
+      // An ending side with no room even for paired paths: leave that loop out and choose again.
+      if (std::count(active.begin(), active.end(), 1) <= 1) throw;
+      active[e.loop()] = 0;
+      st.relaxations.push_back("left out key loop " + std::to_string(e.loop()) + " (" + e.what() + ")");
+      continue;
+    }
+    st.shared_cap_paths = builder.shared_cap_paths;
+    st.paired_caps = builder.paired_caps;
+    break;
+  }
+  for (int l = 0; l < nl; ++l) st.loops_left_out += !active[l];
+  result.active_loops = active;
+  if (result.graph.num_nodes() == 0) throw NoNetError("the selected net has no knot");
+  if (connected_components(result.graph) != 1) throw NoNetError("internal: the rope graph is not connected");
+  st.length_unit = result.graph.total_length();
+  return result;
+}
+
+}  // namespace ropenet

@@ -1,0 +1,193 @@
+// The rope graph from the 0/1 program: valid on every object, every constraint of eqs. (3)–(9)
+// holds on the solution, cuts reconnect a disconnected choice, caps give degree 4, and the
+// same input gives the same graph.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "network/detail/curve_network.h"
+#include "report/great_circles.h"
+#include "ropenet/pipeline.h"
+#include "ropenet/report/result_io.h"
+#include "ropenet/report/validate.h"
+#include "support/test_support.h"
+
+namespace ropenet {
+namespace {
+
+using network_detail::CurveNetwork;
+using Status = ValidationCheck::Status;
+
+// Writes a run stopped after selection and validates it from the files.
+void expect_valid_net(const std::string& input) {
+  RunOptions opt;
+  opt.stop_after = Stage::kSelect;
+  const RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.net.has_value());
+  const std::string dir = testing::scratch_dir("select") + "/r";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << input << "\n" << report.text();
+  for (const auto& c : report.checks) {
+    if (c.name == "balance") EXPECT_EQ(c.status, Status::kSkip);  // not tightened yet
+    if (c.name == "degree" || c.name == "connected" || c.name == "rotation" || c.name == "penetration")
+      EXPECT_EQ(c.status, Status::kPass) << input << ": " << c.name;
+  }
+}
+
+class ShapeNet : public ::testing::TestWithParam<const char*> {};
+TEST_P(ShapeNet, IsAValidRopeGraph) { expect_valid_net(std::string("shape:") + GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Shapes, ShapeNet,
+                         ::testing::Values("sphere", "cube", "torus", "capsule", "dumbbell", "mug",
+                                           "table", "watering_can"));
+
+class CorpusNet : public ::testing::TestWithParam<const char*> {};
+TEST_P(CorpusNet, IsAValidRopeGraph) { expect_valid_net(testing::mesh_path(GetParam())); }
+INSTANTIATE_TEST_SUITE_P(Corpus, CorpusNet,
+                         ::testing::Values("3holes.off", "alligator.obj", "armadillo.obj", "bunny.off",
+                                           "cow.off", "cube.obj", "decimated-knight.off", "fertility.off",
+                                           "hammer.obj", "penguin.obj", "sphere.obj", "spot.obj",
+                                           "teapot.obj", "torus.obj", "woody.obj"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+struct Selected {
+  TriMesh mesh;
+  KeyLoopsResult loops;
+  TraceResult trace;
+  SelectResult sel;
+};
+
+Selected select_on(const std::string& input, const SelectOptions& opt = {}, const std::vector<KeyLoop>* loops = nullptr) {
+  Selected s;
+  s.mesh = compute_intake(load_input(input)).surface;
+  if (loops) s.loops.loops = *loops;
+  else s.loops = compute_key_loops(s.mesh);
+  const CrossField field = compute_cross_field(s.mesh, s.loops.loops);
+  s.trace = trace_assistant_curves(s.mesh, s.loops.loops, field);
+  s.sel = select_rope_net(s.mesh, s.loops.loops, s.trace, opt);
+  return s;
+}
+
+bool relaxed(const SelectStats& st, const std::string& what) {
+  for (const auto& r : st.relaxations)
+    if (r.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// Every constraint of eqs. (3)–(9) on the chosen curves, checked against the network.
+void expect_constraints_hold(const Selected& s, const SelectOptions& opt) {
+  const CurveNetwork net = network_detail::build_curve_network(s.mesh, s.loops.loops, s.trace, opt.port_stride,
+                                                               s.sel.active_loops);
+  const std::set<int> chosen_trace(s.sel.selected.begin(), s.sel.selected.end());
+  std::vector<char> chosen(net.candidates.size(), 0);
+  int found = 0;
+  for (size_t c = 0; c < net.candidates.size(); ++c)
+    if (chosen_trace.count(net.candidates[c].trace_index)) chosen[c] = 1, ++found;
+  ASSERT_EQ(found, static_cast<int>(s.sel.selected.size()));  // (3): whole curves only
+  // (5), (6): per loop node and side.
+  std::map<int, std::map<int, int>> ends;  // node → side → chosen ends
+  for (size_t c = 0; c < net.candidates.size(); ++c)
+    if (chosen[c]) {
+      ++ends[net.candidates[c].start_node][net.candidates[c].start_side];
+      ++ends[net.candidates[c].end_node][net.candidates[c].end_side];
+    }
+  std::map<int, int> ending_total;
+  for (const auto& [node, sides] : ends) {
+    const int loop = net.nodes[node].loop[0];
+    const int plus = sides.count(1) ? sides.at(1) : 0, minus = sides.count(-1) ? sides.at(-1) : 0;
+    if (net.ending_side[loop] == 0) {
+      EXPECT_EQ(plus, minus) << "eq. (5) at node " << node;
+      EXPECT_LE(plus, 1) << "eq. (5) at node " << node;
+    } else {
+      EXPECT_LE(plus + minus, 1) << "eq. (6) at node " << node;
+      ending_total[loop] += plus + minus;
+    }
+  }
+  // (7): 2k curves reach each ending loop.
+  const int k1 = relaxed(s.sel.stats, "k1 = 1") ? 1 : opt.k1;
+  for (const auto& [loop, total] : ending_total) {
+    EXPECT_EQ(total % 2, 0) << "eq. (7) on loop " << loop;
+    EXPECT_GE(total, 2 * k1);
+    EXPECT_LE(total, 2 * opt.k2);
+  }
+  // (8): no two chosen curves cross at less than θ.
+  if (!relaxed(s.sel.stats, "angle"))
+    for (const auto& x : net.crossings)
+      if (chosen[x.curve[0]] && chosen[x.curve[1]]) EXPECT_GE(x.angle, opt.min_angle - 1e-12) << "eq. (8)";
+  // (9): at most one chosen curve per cluster of similar curves.
+  if (!relaxed(s.sel.stats, "clustering"))
+    for (const auto& group : network_detail::similar_curve_groups(net, opt)) {
+      int n = 0;
+      for (int c : group) n += chosen[c];
+      EXPECT_LE(n, 1) << "eq. (9)";
+    }
+}
+
+TEST(Select, EveryConstraintHoldsOnTheSolution) {
+  for (const char* shape : {"dumbbell", "table", "mug", "sphere"}) {
+    SCOPED_TRACE(shape);
+    const SelectOptions opt;
+    expect_constraints_hold(select_on(std::string("shape:") + shape, opt), opt);
+  }
+}
+
+TEST(Select, CutsReconnectADisconnectedChoice) {
+  // Two meridians of a torus and the shortest net: the first solve takes no curve at all
+  // (nothing asks for one), which leaves two separate loops; cuts must join them.
+  const TriMesh torus = compute_intake(load_input("shape:torus")).surface;
+  const MeshAdjacency adj(torus);
+  std::vector<KeyLoop> loops;
+  for (double offset : {-0.2, 0.2}) {
+    KeyLoop l;
+    l.curve = plane_sections(torus, adj, Vec3::UnitX(), offset).front();
+    l.length = l.curve.length();
+    l.source = LoopSource::kFallback;
+    loops.push_back(l);
+  }
+  // Sides for the loops (the selection reads them only through the curves' contacts).
+  SelectOptions opt;
+  opt.minimize_length = true;
+  const Selected s = select_on("shape:torus", opt, &loops);
+  EXPECT_GE(s.sel.stats.rounds, 2) << "the cut loop ran";
+  EXPECT_EQ(connected_components(s.sel.graph), 1);
+  EXPECT_GE(s.sel.stats.selected, 2);
+  for (const auto& inc : incident_halfedges(s.sel.graph)) EXPECT_EQ(inc.size(), 4u);
+}
+
+TEST(Select, EndingLoopCapsGiveDegreeFour) {
+  const Selected s = select_on("shape:dumbbell");
+  int ending = 0;
+  for (const RopeEdge& e : s.sel.graph.edges) ending += e.kind == EdgeKind::kEnding;
+  EXPECT_GT(ending, 0) << "the balls are closed by caps";
+  EXPECT_GE(s.sel.stats.ending_loops, 2);
+  for (const auto& inc : incident_halfedges(s.sel.graph)) EXPECT_EQ(inc.size(), 4u);
+  EXPECT_EQ(s.sel.graph.rotation.size(), s.sel.graph.nodes.size());
+}
+
+TEST(Select, SameInputSameGraph) {
+  const Selected a = select_on("shape:table"), b = select_on("shape:table");
+  ASSERT_EQ(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());
+  ASSERT_EQ(a.sel.graph.num_edges(), b.sel.graph.num_edges());
+  for (int n = 0; n < a.sel.graph.num_nodes(); ++n) EXPECT_EQ(a.sel.graph.nodes[n], b.sel.graph.nodes[n]);
+  for (int e = 0; e < a.sel.graph.num_edges(); ++e) EXPECT_EQ(a.sel.graph.edges[e].polyline, b.sel.graph.edges[e].polyline);
+}
+
+TEST(Select, K1K2SetTheDensityAtEndingLoops) {
+  // Dumbbell: both neck loops end (the balls), so eq. (7) fixes how many bar curves join them.
+  SelectOptions four, six;
+  four.k1 = four.k2 = 2;
+  six.k1 = six.k2 = 3;
+  const Selected a = select_on("shape:dumbbell", four), b = select_on("shape:dumbbell", six);
+  EXPECT_EQ(a.sel.stats.selected, 4);
+  EXPECT_EQ(b.sel.stats.selected, 6);
+  EXPECT_LT(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());
+}
+
+}  // namespace
+}  // namespace ropenet
