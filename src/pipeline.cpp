@@ -29,6 +29,15 @@ KeyLoopsOptions loops_options(const RunOptions& o) {
   return lo;
 }
 
+}  // namespace
+
+double rope_radius_unit(const IntakeResult& intake, const RunOptions& options) {
+  const double radius_m = options.rope_diameter_mm / 2000.0;
+  return radius_m / intake.meters_per_unit * intake.frame.scale;
+}
+
+namespace {
+
 // Runs one stage, timing it; `body` does the work and fills `result`.
 template <class Body>
 void run_stage(Stage stage, RunResult& result, Progress* progress, Body&& body) {
@@ -128,6 +137,30 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
           }
           result.net = std::move(sel.graph);
           result.selection = sel.stats;
+        });
+        break;
+      case Stage::kTighten:
+        run_stage(stage, result, progress, [&] {
+          TightenOptions to;
+          to.rope_radius = rope_radius_unit(result.intake, options);
+          TightenResult t = tighten_net(result.intake.surface, *result.net, to);
+          if (progress)
+            progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
+                           std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
+                           std::to_string(t.stats.max_residual).substr(0, 6) + ", " +
+                           std::to_string(t.stats.sweeps) + " sweeps");
+          // A tightened net must keep its layout and balance its knots (DESIGN §6); the
+          // relaxation does not reach that on every net yet (docs/design-notes.md), and then
+          // the run stops rather than write a net that breaks the invariants.
+          if (!t.stats.layout_kept)
+            throw NoNetError("tightening changed the net's layout (a rope slid across a knot); not written");
+          if (!t.stats.converged)
+            throw NoNetError("tightening stopped short of force balance (max knot residual " +
+                             std::to_string(t.stats.max_residual).substr(0, 6) + " > " +
+                             std::to_string(to.residual_tol) + "); not written");
+          result.net = std::move(t.graph);
+          result.tightening = t.stats;
+          result.metrics.max_knot_residual = t.stats.max_residual;
         });
         break;
       default:

@@ -16,6 +16,7 @@
 #include "ropenet/field/cross_field.h"
 #include "ropenet/loops/key_loops.h"
 #include "ropenet/network/select_curves.h"
+#include "ropenet/tighten/tighten.h"
 #include "ropenet/trace/assistant_curves.h"
 
 namespace ropenet {
@@ -42,6 +43,7 @@ struct RunResult {
   std::optional<CrossField> field;     ///< the cross field on the surface's faces
   std::optional<TraceResult> curves;   ///< assistant curves (unit frame)
   std::optional<SelectStats> selection;  ///< figures of the curve selection
+  std::optional<TightenStats> tightening;  ///< figures of the tightening
   std::vector<Stage> completed;        ///< stages run to the end, in order
   std::optional<RopeGraph> net;        ///< the rope net once a stage has built one
   std::optional<HoistPlan> hoist;      ///< the hoisting plan once planned
@@ -49,6 +51,9 @@ struct RunResult {
   std::vector<StageTiming> timings;    ///< per completed stage
   double total_seconds = 0;
 };
+
+/// The rope's radius in the unit frame.
+double rope_radius_unit(const IntakeResult& intake, const RunOptions& options);
 
 /// Reads `path` ("shape:NAME" builds a built-in object). Throws InputError.
 RawMesh load_input(const std::string& path);

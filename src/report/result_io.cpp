@@ -320,6 +320,15 @@ std::string result_to_json(const RunResult& r) {
   }
   if (r.field) j["cross_field"] = cross_field_json(*r.field, frame);
   if (r.selection) j["selection"] = selection_json(*r.selection);
+  if (r.tightening) {
+    const TightenStats& t = *r.tightening;
+    j["tightening"] = {{"length_before_unit", t.length_before}, {"length_after_unit", t.length_after},
+                       {"sweeps", t.sweeps},                    {"rejected_moves", t.rejected_moves},
+                       {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
+                       {"friction", t.friction},                {"knot_size_unit", t.knot_size},
+                       {"rope_radius_unit", rope_radius_unit(r.intake, r.options)},
+                       {"converged", t.converged},              {"layout_kept", t.layout_kept}};
+  }
   if (r.curves) {
     j["trace_summary"] = trace_summary_json(*r.curves);
     if (r.options.stop_after == Stage::kCurves || r.options.keep_intermediate)
@@ -481,6 +490,11 @@ LoadedResult load_result_folder(const std::string& dir) {
       out.rope_diameter_m = out.hoist->material.diameter_m;
     } else if (j.contains("options") && j["options"].contains("rope_diameter_mm")) {
       out.rope_diameter_m = j["options"]["rope_diameter_mm"].get<double>() / 1000.0;
+    }
+    if (j.contains("tightening")) {
+      out.friction = j["tightening"].value("friction", 0.0);
+      out.knot_size_unit = j["tightening"].value("knot_size_unit", 0.0);
+      out.rope_radius_unit = j["tightening"].value("rope_radius_unit", 0.0);
     }
     const std::string surface = j.value("surface", std::string("surface.obj"));
     out.surface = read_surface((fs::path(dir) / surface).string());

@@ -11,6 +11,7 @@
 
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/knot_geometry.h"
+#include "ropenet/tighten/tighten.h"
 
 namespace ropenet {
 namespace {
@@ -226,18 +227,21 @@ void check_balance(Context& c) {
     c.skip("balance", "the net is not tightened yet");
     return;
   }
+  // The tightening's own model (docs/design-notes.md): rope clearance r, Coulomb friction μ
+  // where the rope touches, knots judged over their size.
+  const double contact = std::max(c.opt.on_surface_unit, c.result.rope_radius_unit + 1e-3);
+  const double mu = c.result.friction, reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;
   double worst = 0;
   int worst_knot = -1;
   for (int n = 0; n < c.graph.num_nodes(); ++n) {
     Vec3 sum = Vec3::Zero();
-    for (const HalfEdgeRef& h : c.incident[n]) sum += halfedge_direction(c.graph, h, 1e-9);
+    for (const HalfEdgeRef& h : c.incident[n]) sum += halfedge_direction(c.graph, h, reach);
     const TriangleTree::Closest cl = c.tree->closest_point(c.graph.nodes[n]);
-    if (std::sqrt(cl.squared_distance) <= c.opt.on_surface_unit) {
-      const Vec3 normal = face_normal(c.surface, cl.face);
-      sum -= std::min(0.0, sum.dot(normal)) * normal;  // contact takes inward pull only
-    }
-    if (sum.norm() > worst) {
-      worst = sum.norm();
+    const double d = std::sqrt(cl.squared_distance);
+    const Vec3 normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
+    const double residual = balance_residual(sum, normal, d <= contact, mu);
+    if (residual > worst) {
+      worst = residual;
       worst_knot = n;
     }
   }
@@ -247,7 +251,7 @@ void check_balance(Context& c) {
       const Vec3 a = e.polyline[i] - e.polyline[i - 1], b = e.polyline[i + 1] - e.polyline[i];
       if (a.norm() == 0 || b.norm() == 0) continue;
       const double bend = 1 - a.normalized().dot(b.normalized());
-      if (bend > c.opt.straight_tol && c.tree->distance(e.polyline[i]) > c.opt.on_surface_unit) ++bent;
+      if (bend > c.opt.straight_tol && c.tree->distance(e.polyline[i]) > contact) ++bent;
     }
   if (worst > c.opt.balance_tol)
     c.fail("balance", "knot " + std::to_string(worst_knot) + " is out of balance (residual " + num(worst) + ")");

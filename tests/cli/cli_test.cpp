@@ -85,8 +85,9 @@ TEST(Cli, StopAfterLoopsWritesClosedKeyLoopsInModelUnits) {
 }
 
 TEST(Cli, UnbuiltStageStopsTheRunWithExitFourAndNoOutput) {
-  const std::string out = scratch_dir("cli") + "/cube";
-  const auto r = run_cli("run shape:cube --target-faces 3000 -q -o '" + out + "'");
+  // The sphere's net tightens, so the run reaches the first stage not built yet.
+  const std::string out = scratch_dir("cli") + "/sphere";
+  const auto r = run_cli("run shape:sphere -q -o '" + out + "'");
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("is not implemented yet"), std::string::npos) << r.err;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;

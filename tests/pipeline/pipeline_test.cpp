@@ -21,10 +21,9 @@ TEST(Pipeline, StopAfterIntakeRunsOnlyIntake) {
 }
 
 TEST(Pipeline, UnbuiltStageThrowsNotImplemented) {
-  RunOptions opt;
-  opt.target_faces = 2000;
+  RunOptions opt;  // the sphere's net tightens, so the run reaches the first unbuilt stage
   try {
-    run_pipeline(load_input("shape:capsule"), "shape:capsule", opt);
+    run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
     FAIL() << "a full run cannot succeed before every stage exists";
   } catch (const NotImplementedError& e) {
     EXPECT_EQ(e.code(), ExitCode::kNoNet);

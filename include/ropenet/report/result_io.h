@@ -42,6 +42,9 @@ struct LoadedResult {
   bool has_circuit = false;
   std::optional<HoistPlan> hoist;
   std::optional<double> rope_diameter_m;
+  double friction = 0;              ///< tightening's μ (0: frictionless balance)
+  double knot_size_unit = 0;        ///< tightening's knot size (0: read directions at once)
+  double rope_radius_unit = 0;      ///< the rope's clearance from the surface
 
   bool completed_stage(const std::string& stage) const;
 };

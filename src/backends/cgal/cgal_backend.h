@@ -36,6 +36,10 @@ std::vector<int> segment_sdf(const TriMesh& mesh, const std::vector<double>& sdf
 /// Delaunay). Requires a closed manifold mesh.
 std::vector<double> geodesic_distances(const TriMesh& mesh, const std::vector<int>& sources);
 
+/// Exact geodesic distance on the mesh from `source` to each target (points on the surface).
+std::vector<double> exact_geodesic_distances(const TriMesh& mesh, const Vec3& source,
+                                             const std::vector<Vec3>& targets);
+
 /// CGAL's own CGAL::sdf_values (post-processed, in [0, 1]), for comparison with ours.
 std::vector<double> reference_sdf(const TriMesh& mesh);
 

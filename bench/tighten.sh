@@ -1,0 +1,40 @@
+#!/bin/sh
+# Tightening per model: length before and after (unit frame), sweeps, max knot residual, time,
+# or why the net was not written. `bench/tighten.sh [MESH...]` (default: every shared model
+# and built-in shape). Runs --stop-after tighten.
+set -eu
+cd "$(dirname "$0")/.."
+bin=./build/ropenet
+[ -x "$bin" ] || { echo "build first (make build)"; exit 1; }
+if [ $# -eq 0 ]; then
+  set -- ../shared/meshes/*.obj ../shared/meshes/*.off
+  for s in $("$bin" shapes | awk '{print $1}'); do set -- "$@" "shape:$s"; done
+fi
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf '| model | before | after | sweeps | max residual | tighten s | result |\n|---|---:|---:|---:|---:|---:|---|\n'
+for mesh in "$@"; do
+  name=$(basename "$mesh")
+  if "$bin" run "$mesh" --stop-after tighten --json-log -o "$tmp/out" 2>"$tmp/err"; then
+    python3 - "$name" "$tmp/out/ropenet.json" <<'PY'
+import json, sys
+name, path = sys.argv[1:3]
+j = json.load(open(path)); t = j["tightening"]
+print(f"| {name} | {t['length_before_unit']:.2f} | {t['length_after_unit']:.2f} | {t['sweeps']} | {t['max_residual']:.3f} | {j['timings_s']['tighten']:.2f} | written, balanced |")
+PY
+  else
+    python3 - "$name" "$tmp/err" <<'PY'
+import json, sys
+name, path = sys.argv[1:3]
+secs, reason = "", ""
+for line in open(path):
+    line = line.strip()
+    if line.startswith("{"):
+        e = json.loads(line)
+        if e.get("event") == "stage_end" and e.get("stage") == "select": pass
+    elif line.startswith("ropenet: error:"):
+        reason = line[len("ropenet: error: "):]
+print(f"| {name} | | | | | | not written: {reason} |")
+PY
+  fi
+done

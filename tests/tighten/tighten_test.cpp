@@ -1,0 +1,100 @@
+// Tightening: what holds on every net (no penetration, clearance, length never grows, edges
+// between fixed knots no longer than the exact geodesic) and the analytic case of great
+// circles that must not move. (Reaching balance on every net is not achieved yet: see
+// docs/design-notes.md, "Tighten".)
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "backends/cgal/cgal_backend.h"
+#include "report/great_circles.h"
+#include "ropenet/core/signed_distance.h"
+#include "ropenet/pipeline.h"
+#include "ropenet/tighten/tighten.h"
+
+namespace ropenet {
+namespace {
+
+RopeGraph selected_net(const std::string& shape, TriMesh& mesh) {
+  RunOptions opt;
+  opt.stop_after = Stage::kSelect;
+  const RunResult r = run_pipeline(load_input("shape:" + shape), "shape:" + shape, opt);
+  mesh = r.intake.surface;
+  return *r.net;
+}
+
+void expect_clear_of_the_object(const TriMesh& mesh, const RopeGraph& g, double radius) {
+  const SurfaceDistance dist(mesh);
+  for (const RopeEdge& e : g.edges) {
+    for (const Vec3& p : e.polyline) EXPECT_GE(dist.query(p).signed_distance, radius * (1 - 1e-6) - 1e-9);
+    for (size_t i = 1; i < e.polyline.size(); ++i)
+      EXPECT_FALSE(dist.tree().first_intersection(e.polyline[i - 1], e.polyline[i]).has_value());
+  }
+}
+
+TEST(Tighten, TwoGreatCirclesStayWhereTheyAre) {
+  const RunResult r = testing::great_circle_result();
+  TightenOptions opt;
+  opt.rope_radius = 0.005;
+  const TightenResult t = tighten_net(r.intake.surface, *r.net, opt);
+  EXPECT_TRUE(t.stats.converged) << t.stats.max_residual;
+  EXPECT_TRUE(t.stats.layout_kept);
+  for (int k = 0; k < 2; ++k) EXPECT_LT((t.graph.nodes[k] - r.net->nodes[k]).norm(), 0.01);
+  // Lifted to radius 0.5 + r the two circles keep their length 2 · 2π(0.5 + r), within 1%.
+  const double circles = 2 * 2 * M_PI * (0.5 + opt.rope_radius);
+  EXPECT_NEAR(t.stats.length_after, circles, 0.01 * circles);
+  expect_clear_of_the_object(r.intake.surface, t.graph, opt.rope_radius);
+}
+
+TEST(Tighten, NeverPenetratesAndNeverLengthens) {
+  for (const char* shape : {"capsule", "table", "mug"}) {
+    SCOPED_TRACE(shape);
+    TriMesh mesh;
+    const RopeGraph net = selected_net(shape, mesh);
+    TightenOptions opt;
+    opt.max_sweeps = 150;  // the properties hold at every sweep; no need to converge
+    const TightenResult t = tighten_net(mesh, net, opt);
+    EXPECT_LE(t.stats.length_after, t.stats.length_before + 1e-9);
+    EXPECT_EQ(t.graph.num_nodes(), net.num_nodes());
+    EXPECT_EQ(t.graph.num_edges(), net.num_edges());
+    for (int e = 0; e < net.num_edges(); ++e) EXPECT_EQ(t.graph.edges[e].ends, net.edges[e].ends);
+    expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
+  }
+}
+
+TEST(Tighten, EdgesBetweenFixedKnotsAreNoLongerThanTheExactGeodesic) {
+  TriMesh mesh;
+  const RopeGraph net = selected_net("capsule", mesh);
+  TightenOptions opt;
+  // A thin rope (1 mm on the 1 m capsule), close to the surface's own geodesics; a rope of
+  // radius 0 would have every chord touch the surface.
+  opt.rope_radius = 1e-3;
+  opt.friction = 0;
+  opt.move_knots = false;
+  opt.levels = 4;  // coarse to fine: the edges straighten in far fewer sweeps
+  opt.max_sweeps = 300;
+  const TightenResult t = tighten_net(mesh, net, opt);
+  const double spacing = mean_edge_length(mesh);
+  // Every third edge: an exact geodesic query builds CGAL's whole sequence tree.
+  for (int e = 0; e < t.graph.num_edges(); e += 3) {
+    const RopeEdge& edge = t.graph.edges[e];
+    if (edge.ends[0] == edge.ends[1]) continue;  // a closed loop edge has no single geodesic
+    const double exact = cgal::exact_geodesic_distances(mesh, t.graph.nodes[edge.ends[0]],
+                                                        {t.graph.nodes[edge.ends[1]]})[0];
+    EXPECT_LE(polyline_length(edge.polyline), exact * 1.01 + spacing) << "edge " << e;
+  }
+}
+
+TEST(Tighten, PipelineWritesOnlyBalancedNets) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  // The sphere's net (three great circles and their curves) balances.
+  const RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
+  ASSERT_TRUE(r.tightening.has_value());
+  EXPECT_TRUE(r.tightening->converged);
+  EXPECT_TRUE(r.tightening->layout_kept);
+  EXPECT_LE(r.tightening->max_residual, 0.02);
+}
+
+}  // namespace
+}  // namespace ropenet
