@@ -148,7 +148,7 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
             progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
                            std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
                            std::to_string(t.stats.max_residual).substr(0, 6) + ", " +
-                           std::to_string(t.stats.sweeps) + " sweeps");
+                           std::to_string(t.stats.rounds) + " rounds of knot moves");
           // A tightened net must keep its layout and balance its knots (DESIGN §6); the
           // relaxation does not reach that on every net yet (docs/design-notes.md), and then
           // the run stops rather than write a net that breaks the invariants.

@@ -323,7 +323,8 @@ std::string result_to_json(const RunResult& r) {
   if (r.tightening) {
     const TightenStats& t = *r.tightening;
     j["tightening"] = {{"length_before_unit", t.length_before}, {"length_after_unit", t.length_after},
-                       {"sweeps", t.sweeps},                    {"rejected_moves", t.rejected_moves},
+                       {"rounds", t.rounds},                    {"knot_moves", t.knot_moves},
+                       {"rejected_moves", t.rejected_moves},    {"blocked_edges", t.blocked_edges},
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
                        {"friction", t.friction},                {"knot_size_unit", t.knot_size},
                        {"rope_radius_unit", rope_radius_unit(r.intake, r.options)},

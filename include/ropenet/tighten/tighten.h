@@ -1,17 +1,20 @@
 // Tightening (paper §5.1, Algorithm 1): the total rope length is minimised over the knots'
 // positions, each edge being the shortest path between its knots that keeps the rope's centre
 // line at least its radius outside the object — on the (offset) surface where it wraps,
-// straight where it spans a hollow. Instead of the paper's alternation of L-BFGS on the knots
-// and heat-method paths through a tetrahedral mesh of the outside, every rope point is relaxed
-// together: interior points towards the middle of their neighbours, knots to the geometric
-// median of theirs (Weiszfeld), each then pushed back out of the offset surface; coarse to
-// fine. No move may carry a segment through the object. It stops on force balance.
+// straight where it spans a hollow. As in the paper the two alternate, but faster: each edge
+// is shortened between its fixed knots by projected Newton steps on a block-tridiagonal
+// system (exact per step, a few steps per edge) instead of heat-method paths through a
+// tetrahedral mesh; each knot then moves along the length gradient −Σ unit tangents (eq. 11)
+// by a Newton-sized step with back-tracking, and its four edges are shortened again. No step
+// may carry a point or a segment through the object or change the order of the ropes at a
+// knot. It stops on force balance.
 //
-// Friction (paper Fig. 33d, §7): a taut rope with no friction slides off every bulbous end it
-// is draped over (a cap over a ball behind a neck is a maximum of its length, not a minimum),
-// and no net holds then. With Coulomb friction μ a rope point in contact stays where the
-// sideways pull is at most μ times the pull into the surface; that is also how a real net sits.
-// μ = 0 gives the frictionless geodesic net.
+// Friction (paper Fig. 33d, §7): a frictionless knot slides off every bulbous end it is draped
+// over (a cap over a ball behind a neck is a maximum of its length, not a minimum), and no net
+// holds then. With Coulomb friction μ a knot in contact stays where the sideways pull of its
+// ropes is at most μ times their pull into the surface; that is also how a real net sits. The
+// rope between knots is frictionless, so edges are true shortest paths. μ = 0 gives the
+// frictionless net.
 #pragma once
 
 #include <string>
@@ -23,30 +26,38 @@ namespace ropenet {
 
 struct TightenOptions {
   double rope_radius = 0.005;  ///< centre line's clearance from the surface (unit frame)
-  double spacing = 0;          ///< rope points this far apart at the finest level; 0 = mean edge
-  int levels = 1;              ///< coarse-to-fine levels (spacing doubles per level up)
-  double friction = 0.3;       ///< Coulomb μ between rope and object (nylon on stone ≈ 0.3–0.5)
+  double spacing = 0;          ///< rope points this far apart; 0 = the mesh's mean edge length
+  double friction = 0.3;       ///< Coulomb μ between knot and object (nylon on stone ≈ 0.3–0.5)
   /// A knot is not a point: it presses on the surface over about its own size, so its
   /// balance is judged with the ropes' directions at this arc length from it (unit frame;
   /// 0 = 6 rope radii, a twisted knot's size).
   double knot_size = 0;
+  /// Two knots cannot come closer than their size: an edge no longer than this is two knots
+  /// touching, which push each other apart (unit frame; 0 = the knot size). Without it a net
+  /// whose ropes can shorten by sliding knots together (a closed run of curves that is not a
+  /// geodesic, as assistant curves often are) collapses to zero-length edges.
+  double min_edge_length = 0;
   double residual_tol = 0.02;  ///< force-balance residual at a knot (see knot_residual)
-  double move_tol = 1e-6;      ///< a level is done when no point moves more than this
-  int max_sweeps = 1500;       ///< per level
+  int max_rounds = 200;        ///< rounds of knot moves (each knot once per round)
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
-  int threads = 0;             ///< reserved; the relaxation is sequential (Gauss–Seidel)
+  /// Arc length at which the order of the ropes round a knot is read (the validator's).
+  double layout_reach = 0.01;
 };
 
 struct TightenStats {
   double length_before = 0;   ///< unit frame, the initial net lifted to the rope's clearance
   double length_after = 0;
-  int sweeps = 0;             ///< over all levels
-  int rejected_moves = 0;     ///< moves refused because a segment would cross the object
+  int rounds = 0;             ///< rounds of knot moves
+  int knot_moves = 0;         ///< accepted knot moves
+  int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
+  int blocked_edges = 0;      ///< edge shortenings stopped because every step crossed the object
   double max_residual = 0;    ///< largest knot residual at the end
   double mean_residual = 0;
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
   double friction = 0;        ///< as used
   double knot_size = 0;       ///< as used (unit frame)
+  double min_edge_length = 0; ///< as used (unit frame)
+  int touching_edges = 0;     ///< edges whose knots touch (length ≤ kTouchBand × min_edge_length)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
 };
@@ -58,6 +69,14 @@ struct TightenResult {
 
 TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const TightenOptions& options = {});
 
+/// An edge at most this many times min_edge_length long counts as two knots touching.
+constexpr double kTouchBand = 1.25;
+
+/// Removes from f (Σ unit directions of a knot's ropes) what the knots it touches can take:
+/// each touching neighbour, in direction u from the knot, pushes back along −u with any
+/// force c ≥ 0 (cyclic projections; exact for one neighbour).
+Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching);
+
 /// Residual of a point's force balance with unit tension in each rope: f = Σ unit directions
 /// to its neighbours. Off the surface the residual is |f|; touching it (within `contact`) the
 /// surface takes a push f_n into it and friction up to μ|f_n| sideways, so the residual is
@@ -65,8 +84,13 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
 double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction);
 
 /// A knot's residual: balance_residual of Σ of its ropes' unit directions read at arc length
-/// `reach` (the knot's size). `incident` = incident_halfedges(graph)[knot].
+/// `reach` (the knot's size), less the push of the knots it touches (edges no longer than
+/// kTouchBand × `min_edge`). `incident` = incident_halfedges(graph)[knot].
 double knot_residual(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                     const class SurfaceDistance& distance, double contact, double friction, double reach);
+                     const class SurfaceDistance& distance, double contact, double friction, double reach,
+                     double min_edge);
+
+/// Σ of the unit directions of a knot's ropes at `reach`, less the push of touching knots.
+Vec3 knot_pull(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, double reach, double min_edge);
 
 }  // namespace ropenet

@@ -1,0 +1,37 @@
+// Diagnostic: runs the pipeline to selection, tightens, prints each knot's residual and state.
+// `build/bench/tighten_probe MESH [max_rounds] [friction]`
+#include <cstdio>
+#include <cstdlib>
+
+#include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/signed_distance.h"
+#include "ropenet/pipeline.h"
+
+using namespace ropenet;
+
+int main(int argc, char** argv) {
+  if (argc < 2) return 2;
+  RunOptions o;
+  o.stop_after = Stage::kSelect;
+  const RawMesh raw = load_input(argv[1]);
+  RunResult r = run_pipeline(raw, argv[1], o);
+  TightenOptions to;
+  to.rope_radius = rope_radius_unit(r.intake, o);
+  if (argc > 2) to.max_rounds = std::atoi(argv[2]);
+  if (argc > 3) to.friction = std::atof(argv[3]);
+  TightenResult t = tighten_net(r.intake.surface, *r.net, to);
+  const SurfaceDistance dist(r.intake.surface);
+  const auto inc = incident_halfedges(t.graph);
+  std::printf("len %.4f -> %.4f rounds %d moves %d rejected %d blocked %d maxres %.4f layout %d touching %d\n", t.stats.length_before,
+              t.stats.length_after, t.stats.rounds, t.stats.knot_moves, t.stats.rejected_moves, t.stats.blocked_edges, t.stats.max_residual, t.stats.layout_kept, t.stats.touching_edges);
+  for (int k = 0; k < t.graph.num_nodes(); ++k) {
+    const double res = knot_residual(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, to.friction, t.stats.knot_size, t.stats.min_edge_length);
+    const auto q = dist.query(t.graph.nodes[k]);
+    const auto rot = rotation_from_geometry(t.graph, k, q.normal, 0.01);
+    const bool kept = rot && same_cyclic_order(*rot, r.net->rotation[k]);
+    const Vec3 moved = t.graph.nodes[k] - r.net->nodes[k];
+    std::printf("knot %3d res %.3f d %.4f moved %.4f layout %d  edges:", k, res, q.signed_distance, moved.norm(), kept);
+    for (const auto& h : inc[k]) std::printf(" %d(%.3f)", h.edge, polyline_length(t.graph.edges[h.edge].polyline));
+    std::printf("\n");
+  }
+}
