@@ -5,6 +5,7 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/intake/shapes.h"
+#include "ropenet/tighten/net_metrics.h"
 
 namespace ropenet {
 namespace {
@@ -49,6 +50,23 @@ void run_stage(Stage stage, RunResult& result, Progress* progress, Body&& body) 
   if (progress) progress->stage_end(stage_name(stage), seconds);
   result.timings.push_back({stage_name(stage), seconds});
   result.completed.push_back(stage);
+}
+
+// Tightness (eq. 14) and penetration of the tightened net, into its stats.
+void measure_tightened_net(const TriMesh& surface, TightenResult& t, const TightenOptions& used) {
+  const SurfaceDistance distance(surface);
+  TightnessOptions to;
+  to.clearance = used.rope_radius;
+  to.contact = used.rope_radius + 1e-3;
+  to.spacing = mean_edge_length(surface);
+  const Tightness tight = net_tightness(distance, t.graph, to);
+  TightenStats& st = t.stats;
+  st.tightness_max = tight.max;
+  st.tightness_min = tight.min;
+  st.tightness_mean = tight.mean;
+  st.tightness_edges = tight.sampled_edges;
+  st.tightness_step = to.step;
+  st.max_penetration = max_penetration(distance, t.graph);
 }
 
 }  // namespace
@@ -158,9 +176,12 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
             throw NoNetError("tightening stopped short of force balance (max knot residual " +
                              std::to_string(t.stats.max_residual).substr(0, 6) + " > " +
                              std::to_string(to.residual_tol) + "); not written");
+          measure_tightened_net(result.intake.surface, t, to);
           result.net = std::move(t.graph);
           result.tightening = t.stats;
           result.metrics.max_knot_residual = t.stats.max_residual;
+          result.metrics.max_penetration_unit = t.stats.max_penetration;
+          if (t.stats.tightness_edges > 0) result.metrics.tightness = t.stats.tightness_max;
         });
         break;
       default:

@@ -327,7 +327,10 @@ std::string result_to_json(const RunResult& r) {
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
                        {"friction", t.friction},                {"knot_size_unit", t.knot_size},
                        {"rope_radius_unit", rope_radius_unit(r.intake, r.options)},
-                       {"converged", t.converged},              {"layout_kept", t.layout_kept}};
+                       {"converged", t.converged},              {"layout_kept", t.layout_kept},
+                       {"tightness_max", t.tightness_max},      {"tightness_min", t.tightness_min},
+                       {"tightness_mean", t.tightness_mean},    {"tightness_edges", t.tightness_edges},
+                       {"tightness_step_unit", t.tightness_step}, {"max_penetration_unit", t.max_penetration}};
   }
   if (r.curves) {
     j["trace_summary"] = trace_summary_json(*r.curves);

@@ -47,6 +47,13 @@ struct TightenStats {
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
   double friction = 0;        ///< as used
   double knot_size = 0;       ///< as used (unit frame)
+  // Figures of the result (paper §6.2), filled by the pipeline (tighten/net_metrics.h).
+  double tightness_max = 0;    ///< eq. (14)
+  double tightness_min = 0;    ///< the loosest sampled edge
+  double tightness_mean = 0;
+  int tightness_edges = 0;     ///< edges sampled (midpoint on the surface)
+  double tightness_step = 0;   ///< |p − q| used (unit frame)
+  double max_penetration = 0;  ///< deepest centre-line point inside the object (unit frame)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
 };

@@ -1,0 +1,160 @@
+// Shortest rope between fixed ends: projected Newton steps on the Dirichlet energy.
+#include "tighten/shortest_rope.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ropenet/core/knot_geometry.h"
+
+namespace ropenet {
+namespace {
+
+// A point's contact with the offset surface: whether it is held there, and the outward normal.
+struct Contact {
+  bool active = false;
+  Vec3 normal = Vec3::UnitZ();
+};
+
+Vec3 outward_from(const SurfaceDistance::Query& q, const Vec3& p) {
+  const Vec3 d = p - q.closest;
+  // Outside, the direction from the nearest point is the offset surface's exact normal (it is
+  // rounded about edges and corners); on or inside the surface only the pseudo-normal is.
+  return q.signed_distance > 1e-9 && d.norm() > 0 ? Vec3(d.normalized()) : q.normal;
+}
+
+// p put on the offset surface at `clearance`, along the normal of its nearest surface point.
+Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearance) {
+  const SurfaceDistance::Query q = distance.query(p);
+  const Vec3 on = q.closest + clearance * outward_from(q, p);
+  // In a concave corner one projection may land short of the clearance; push_out repeats.
+  return distance.push_out(on, clearance);
+}
+
+double dirichlet_energy(const Polyline& line) {
+  double e = 0;
+  for (size_t i = 1; i < line.size(); ++i) e += (line[i] - line[i - 1]).squaredNorm();
+  return e;
+}
+
+// Solves −δ_{i−1} + D_i δ_i − δ_{i+1} = b_i (i = 0..m−1, δ outside that range zero) by block
+// Thomas elimination; D_i is symmetric positive definite and ≥ 2I, so it is stable.
+std::vector<Vec3> solve_block_tridiagonal(const std::vector<Eigen::Matrix3d>& diag, const std::vector<Vec3>& rhs) {
+  const size_t m = diag.size();
+  std::vector<Eigen::Matrix3d> upper(m);  // c'_i
+  std::vector<Vec3> y(m);                 // b'_i
+  for (size_t i = 0; i < m; ++i) {
+    const Eigen::Matrix3d pivot = i == 0 ? diag[0] : Eigen::Matrix3d(diag[i] + upper[i - 1]);
+    const Eigen::Matrix3d inverse = pivot.inverse();
+    upper[i] = -inverse;
+    y[i] = inverse * (i == 0 ? rhs[0] : Vec3(rhs[i] + y[i - 1]));
+  }
+  std::vector<Vec3> x(m);
+  for (size_t k = m; k-- > 0;) x[k] = k + 1 == m ? y[k] : Vec3(y[k] - upper[k] * x[k + 1]);
+  return x;
+}
+
+}  // namespace
+
+bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b) {
+  const double length = (b - a).norm();
+  if (distance.query(a).signed_distance + distance.query(b).signed_distance > length) return false;
+  return distance.tree().first_intersection(a, b).has_value();
+}
+
+Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, double spacing, double clearance) {
+  const double length = polyline_length(line);
+  const int pieces = std::max(2, static_cast<int>(std::ceil(length / spacing)));
+  Polyline out = {line.front()};
+  for (int i = 1; i < pieces; ++i)
+    out.push_back(distance.push_out(point_at_arc_length(line, length * i / pieces), clearance));
+  out.push_back(line.back());
+  return out;
+}
+
+ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyline& line, const ShortenOptions& opt) {
+  ShortenReport report;
+  line = resample_rope(distance, line, opt.spacing, opt.clearance);
+  const int m = static_cast<int>(line.size()) - 2;  // interior points
+  if (m <= 0) {
+    report.converged = true;
+    return report;
+  }
+  // A contact point's normal motion is held by this stiffness (relative to the rope's 2).
+  constexpr double kContactStiffness = 1e4;
+  const double band = 0.1 * opt.clearance + 1e-9;
+  std::vector<Eigen::Matrix3d> diag(m);
+  std::vector<Vec3> rhs(m);
+  std::vector<Contact> contact(m);
+  for (report.iterations = 0; report.iterations < opt.max_iterations; ++report.iterations) {
+    for (int i = 0; i < m; ++i) {
+      const Vec3& p = line[i + 1];
+      const Vec3 laplacian = line[i] + line[i + 2] - 2 * p;
+      const SurfaceDistance::Query q = distance.query(p);
+      contact[i].normal = outward_from(q, p);
+      // In contact when on the offset surface and pulled into it (the surface can only push).
+      contact[i].active = q.signed_distance <= opt.clearance + band && laplacian.dot(contact[i].normal) < 0;
+      diag[i] = 2 * Eigen::Matrix3d::Identity();
+      rhs[i] = laplacian;
+      if (contact[i].active) {
+        const Vec3& n = contact[i].normal;
+        diag[i] += kContactStiffness * n * n.transpose();
+        const double push = -laplacian.dot(n);
+        Vec3 sideways = laplacian + push * n;
+        // Friction takes up to μ·push of the sideways pull; a point it holds does not move.
+        const double excess = sideways.norm() - opt.friction * push;
+        if (excess <= 0) {
+          diag[i] += kContactStiffness * (Eigen::Matrix3d::Identity() - n * n.transpose());
+          sideways.setZero();
+        } else {
+          sideways *= excess / sideways.norm();
+        }
+        rhs[i] = sideways;
+      }
+    }
+    const std::vector<Vec3> step = solve_block_tridiagonal(diag, rhs);
+    double longest = 0;
+    for (const Vec3& s : step) longest = std::max(longest, s.norm());
+    if (longest < opt.move_tol) {
+      report.converged = true;
+      break;
+    }
+    // At most two spacings per step, so a step cannot jump over a thin part of the object.
+    double scale = std::min(1.0, 2 * opt.spacing / longest);
+    const double energy = dirichlet_energy(line);
+    bool accepted = false, energy_stalled = false;
+    Polyline trial = line;
+    for (int attempt = 0; attempt < 8 && !accepted; ++attempt, scale *= 0.5) {
+      for (int i = 0; i < m; ++i) {
+        const Vec3 p = line[i + 1] + scale * step[i];
+        trial[i + 1] = contact[i].active ? onto_offset(distance, p, opt.clearance) : distance.push_out(p, opt.clearance);
+      }
+      if (dirichlet_energy(trial) > energy * (1 + 1e-12)) {
+        energy_stalled = true;
+        continue;
+      }
+      energy_stalled = false;
+      bool crosses = false;
+      for (int i = 0; i + 1 < static_cast<int>(trial.size()) && !crosses; ++i)
+        crosses = segment_crosses_object(distance, trial[i], trial[i + 1]) ||
+                  (i > 0 && segment_crosses_object(distance, line[i], trial[i]));
+      accepted = !crosses;
+    }
+    if (!accepted) {
+      // No step size lowers the energy: a minimum to the model's accuracy. Otherwise every
+      // size that lowered it would have crossed the object.
+      report.converged = energy_stalled;
+      report.blocked = !energy_stalled;
+      break;
+    }
+    double moved = 0;
+    for (int i = 1; i <= m; ++i) moved = std::max(moved, (trial[i] - line[i]).norm());
+    line.swap(trial);
+    if (moved < opt.move_tol) {
+      report.converged = true;
+      break;
+    }
+  }
+  return report;
+}
+
+}  // namespace ropenet

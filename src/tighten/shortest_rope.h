@@ -1,0 +1,43 @@
+// The shortest rope between two fixed ends that keeps its clearance from the object (the inner
+// problem of paper §5.1: each edge is the shortest collision-free path between its knots).
+#pragma once
+
+#include "ropenet/core/polyline.h"
+#include "ropenet/core/signed_distance.h"
+
+namespace ropenet {
+
+struct ShortenOptions {
+  double clearance = 0.005;   ///< the rope's radius: centre line at least this far outside
+  double spacing = 0.01;      ///< target distance between rope points
+  /// Coulomb friction between rope and object: a point in contact stays while its sideways
+  /// pull is at most μ times its pull into the surface (κ_g ≤ μ κ_n); 0 = frictionless,
+  /// the rope then becomes the shortest path.
+  double friction = 0;
+  int max_iterations = 40;
+  double move_tol = 1e-6;     ///< converged when no point moves more than this
+};
+
+struct ShortenReport {
+  int iterations = 0;
+  bool converged = false;
+  bool blocked = false;  ///< a step would have crossed the object at every trial size
+};
+
+/// Whether segment [a, b] meets the object (exact ray query, skipped when the ends' clearances
+/// add up to more than the segment's length: the distance is 1-Lipschitz).
+bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b);
+
+/// Points of `line` (ends included) resampled every ~`spacing`, pushed out to `clearance`.
+Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, double spacing, double clearance);
+
+/// Shortens `line` with its two end points fixed. Minimises the discrete Dirichlet energy
+/// Σ |p_{i+1} − p_i|², whose constrained minimisers are the evenly spaced shortest paths,
+/// by projected Newton steps: points in contact move in their tangent plane and are put back
+/// on the offset surface, free points move in space; the (block-tridiagonal) system is solved
+/// exactly, so a long edge straightens in a few steps instead of the O(n²) sweeps of a
+/// point-by-point relaxation. A step that would carry a point or a segment through the object
+/// is halved until it does not. `line` is first resampled to the spacing.
+ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyline& line, const ShortenOptions& options);
+
+}  // namespace ropenet
