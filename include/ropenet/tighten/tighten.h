@@ -58,6 +58,13 @@ struct TightenStats {
   double knot_size = 0;       ///< as used (unit frame)
   double min_edge_length = 0; ///< as used (unit frame)
   int touching_edges = 0;     ///< edges whose knots touch (length ≤ kTouchBand × min_edge_length)
+  // Figures of the result (paper §6.2), filled by the pipeline (tighten/net_metrics.h).
+  double tightness_max = 0;    ///< eq. (14)
+  double tightness_min = 0;    ///< the loosest sampled edge
+  double tightness_mean = 0;
+  int tightness_edges = 0;     ///< edges sampled (midpoint on the surface)
+  double tightness_step = 0;   ///< |p − q| used (unit frame)
+  double max_penetration = 0;  ///< deepest centre-line point inside the object (unit frame)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
 };
