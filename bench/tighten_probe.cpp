@@ -19,13 +19,15 @@ int main(int argc, char** argv) {
   to.rope_radius = rope_radius_unit(r.intake, o);
   if (argc > 2) to.max_rounds = std::atoi(argv[2]);
   if (argc > 3) to.friction = std::atof(argv[3]);
+  if (argc > 4) to.tension_ratio = std::atof(argv[4]);
   TightenResult t = tighten_net(r.intake.surface, *r.net, to);
   const SurfaceDistance dist(r.intake.surface);
   const auto inc = incident_halfedges(t.graph);
-  std::printf("len %.4f -> %.4f rounds %d moves %d rejected %d blocked %d maxres %.4f layout %d touching %d\n", t.stats.length_before,
-              t.stats.length_after, t.stats.rounds, t.stats.knot_moves, t.stats.rejected_moves, t.stats.blocked_edges, t.stats.max_residual, t.stats.layout_kept, t.stats.touching_edges);
+  std::printf("len %.4f -> %.4f rounds %d moves %d rejected %d blocked %d maxres %.4f eqres %.3f even %.2f/%.2f layout %d touching %d\n", t.stats.length_before,
+              t.stats.length_after, t.stats.rounds, t.stats.knot_moves, t.stats.rejected_moves, t.stats.blocked_edges, t.stats.max_residual, t.stats.max_equal_tension_residual, t.stats.min_evenness, t.stats.mean_evenness, t.stats.layout_kept, t.stats.touching_edges);
   for (int k = 0; k < t.graph.num_nodes(); ++k) {
-    const double res = knot_residual(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, to.friction, t.stats.knot_size, t.stats.min_edge_length);
+    const KnotForces kf = knot_forces(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, t.stats.knot_size, t.stats.min_edge_length);
+    const double res = tied_balance(kf, to.friction, to.tension_ratio).residual;
     const auto q = dist.query(t.graph.nodes[k]);
     const auto rot = rotation_from_geometry(t.graph, k, q.normal, 0.01);
     const bool kept = rot && same_cyclic_order(*rot, r.net->rotation[k]);

@@ -25,7 +25,6 @@ class KnotRelaxer {
       : dist_(distance), opt_(opt), net_(net), incident_(incident_halfedges(net)) {
     shorten_.clearance = opt.rope_radius;
     shorten_.spacing = spacing;
-    shorten_.friction = opt.friction;
     knot_size_ = opt.knot_size > 0 ? opt.knot_size : 6 * opt.rope_radius;
     min_edge_ = opt.min_edge_length > 0 ? opt.min_edge_length : knot_size_;
     contact_ = opt.rope_radius + 1e-3;
@@ -60,9 +59,8 @@ class KnotRelaxer {
     for (int k = 0; k < net_.num_nodes(); ++k) guarded_[k] = layout_kept(k);
   }
 
-  double residual(int k) const {
-    return knot_residual(net_, incident_[k], k, dist_, contact_, opt_.friction, knot_size_, min_edge_);
-  }
+  KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
+  double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
 
   // One Newton-sized step of knot k along its ropes' resultant, halved until the length of its
   // edges goes down without crossing the object or changing any knot's layout. True if moved.
@@ -71,7 +69,9 @@ class KnotRelaxer {
     const SurfaceDistance::Query q = dist_.query(knot);
     const Vec3 normal = outward_at(q, knot);
     const bool touching = q.signed_distance <= contact_;
-    const Vec3 pull = resultant(k);
+    // The pull of the best tensions the tied knot can have: what is left of it moves the knot.
+    const Vec3 pull = tied_balance(forces(k), opt_.friction, opt_.tension_ratio).force;
+    const double worst_before = worst_residual_around(k);
     // On the surface only the sideways pull moves it; pulled away, it lifts off.
     const bool stays_on = touching && pull.dot(normal) < 0;
     Vec3 drive = pull;
@@ -118,7 +118,8 @@ class KnotRelaxer {
         const double l = polyline_length(net_.edges[edges[i]].polyline);
         ok = l >= min_edge_ || l >= saved_length[i];
       }
-      if (ok && edges_length(edges) < before - 1e-12 && layouts_kept_around(k)) {
+      if (ok && edges_length(edges) <= before + 1e-12 && layouts_kept_around(k) &&
+          worst_residual_around(k) < worst_before) {
         ++accepted_;
         return true;
       }
@@ -138,9 +139,12 @@ class KnotRelaxer {
   }
 
  private:
-  // Σ of the unit directions of the knot's ropes, read over the knot's size, less the push
-  // of the knots it touches.
-  Vec3 resultant(int k) const { return knot_pull(net_, incident_[k], knot_size_, min_edge_); }
+  // The largest residual at k and the far knots of its edges (a move changes all of them).
+  double worst_residual_around(int k) const {
+    double worst = residual(k);
+    for (const HalfEdgeRef& h : incident_[k]) worst = std::max(worst, residual(net_.edges[h.edge].ends[1 - h.end]));
+    return worst;
+  }
 
   std::vector<int> incident_edges(int k) const {
     std::vector<int> edges;
@@ -211,12 +215,20 @@ class KnotRelaxer {
   int blocked_ = 0, accepted_ = 0, rejected_ = 0;
 };
 
-void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, TightenStats& st) {
-  st.max_residual = st.mean_residual = st.max_bend_off_surface = 0;
+void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, const TightenOptions& opt,
+             TightenStats& st) {
+  st.max_residual = st.mean_residual = st.max_bend_off_surface = st.max_equal_tension_residual = 0;
+  st.min_evenness = 1;
+  st.mean_evenness = 0;
   for (int k = 0; k < net.num_nodes(); ++k) {
-    const double r = relax.residual(k);
+    const KnotForces f = relax.forces(k);
+    const double r = tied_balance(f, opt.friction, opt.tension_ratio).residual;
     st.max_residual = std::max(st.max_residual, r);
     st.mean_residual += r / net.num_nodes();
+    st.max_equal_tension_residual = std::max(st.max_equal_tension_residual, tied_balance(f, opt.friction, 1).residual);
+    const double even = tension_evenness(f, opt.friction, opt.residual_tol);
+    st.min_evenness = std::min(st.min_evenness, even);
+    st.mean_evenness += even / net.num_nodes();
   }
   for (const RopeEdge& e : net.edges)
     for (size_t i = 1; i + 1 < e.polyline.size(); ++i) {
@@ -229,38 +241,18 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
 
 }  // namespace
 
-double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction) {
-  if (!in_contact) return f.norm();
-  const double fn = f.dot(normal);
-  if (fn > 0) return f.norm();  // pulled away from the surface: nothing holds it
-  const double ft = (f - fn * normal).norm();
-  return std::max(0.0, ft - friction * (-fn));
-}
-
-Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
-  for (int pass = 0; pass < (touching.size() > 1 ? 20 : 1); ++pass)
-    for (const Vec3& u : touching) f -= std::max(0.0, f.dot(u)) * u;
-  return f;
-}
-
-Vec3 knot_pull(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, double reach, double min_edge) {
-  Vec3 sum = Vec3::Zero();
-  std::vector<Vec3> touching;
+KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
+                       const SurfaceDistance& distance, double contact, double reach, double min_edge) {
+  KnotForces k;
   for (const HalfEdgeRef& h : incident) {
     const Vec3 u = halfedge_direction(graph, h, reach);
-    sum += u;
-    if (min_edge > 0 && polyline_length(graph.edges[h.edge].polyline) <= kTouchBand * min_edge) touching.push_back(u);
+    k.directions.push_back(u);
+    if (min_edge > 0 && polyline_length(graph.edges[h.edge].polyline) <= kTouchBand * min_edge) k.touching.push_back(u);
   }
-  return without_touching_push(sum, touching);
-}
-
-double knot_residual(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                     const SurfaceDistance& distance, double contact, double friction, double reach,
-                     double min_edge) {
-  const Vec3 sum = knot_pull(graph, incident, reach, min_edge);
   const SurfaceDistance::Query q = distance.query(graph.nodes[knot]);
-  const bool touching = q.signed_distance <= contact;
-  return balance_residual(sum, outward_at(q, graph.nodes[knot]), touching, friction);
+  k.in_contact = q.signed_distance <= contact;
+  k.normal = outward_at(q, graph.nodes[knot]);
+  return k;
 }
 
 TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const TightenOptions& opt) {
@@ -290,11 +282,12 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.knot_moves = relax.accepted();
   st.rejected_moves = relax.rejected();
   st.blocked_edges = relax.blocked_edges();
-  measure(dist, relax, result.graph, st);
+  measure(dist, relax, result.graph, opt, st);
   st.converged = st.max_residual <= opt.residual_tol;
   for (int k = 0; k < knots; ++k)
     if (!relax.layout_kept(k)) st.layout_kept = false;
   st.friction = opt.friction;
+  st.tension_ratio = opt.tension_ratio;
   st.knot_size = relax.knot_size();
   st.min_edge_length = relax.min_edge();
   for (const RopeEdge& e : result.graph.edges)

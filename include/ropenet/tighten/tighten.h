@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "ropenet/core/rope_graph.h"
+#include "ropenet/tighten/knot_balance.h"
 
 namespace ropenet {
 
@@ -37,6 +38,9 @@ struct TightenOptions {
   /// whose ropes can shorten by sliding knots together (a closed run of curves that is not a
   /// geodesic, as assistant curves often are) collapses to zero-length edges.
   double min_edge_length = 0;
+  /// Tied net: each rope at a knot may carry its own tension, down to this fraction of the
+  /// largest (1: one tension, the paper's balance of a rope sliding through its knots).
+  double tension_ratio = 0.5;
   double residual_tol = 0.02;  ///< force-balance residual at a knot (see knot_residual)
   int max_rounds = 200;        ///< rounds of knot moves (each knot once per round)
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
@@ -51,7 +55,11 @@ struct TightenStats {
   int knot_moves = 0;         ///< accepted knot moves
   int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
   int blocked_edges = 0;      ///< edge shortenings stopped because every step crossed the object
-  double max_residual = 0;    ///< largest knot residual at the end
+  double max_residual = 0;    ///< largest knot residual at the end (tied, at tension_ratio)
+  double max_equal_tension_residual = 0;  ///< the same with one tension (paper eq. 11)
+  double min_evenness = 0;    ///< smallest tension_evenness over the knots (1: one tension)
+  double mean_evenness = 0;
+  double tension_ratio = 0;   ///< as used
   double mean_residual = 0;
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
   double friction = 0;        ///< as used
@@ -79,25 +87,10 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
 /// An edge at most this many times min_edge_length long counts as two knots touching.
 constexpr double kTouchBand = 1.25;
 
-/// Removes from f (Σ unit directions of a knot's ropes) what the knots it touches can take:
-/// each touching neighbour, in direction u from the knot, pushes back along −u with any
-/// force c ≥ 0 (cyclic projections; exact for one neighbour).
-Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching);
-
-/// Residual of a point's force balance with unit tension in each rope: f = Σ unit directions
-/// to its neighbours. Off the surface the residual is |f|; touching it (within `contact`) the
-/// surface takes a push f_n into it and friction up to μ|f_n| sideways, so the residual is
-/// max(0, |f_t| − μ|f_n|) (|f| if f pulls away from the surface).
-double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction);
-
-/// A knot's residual: balance_residual of Σ of its ropes' unit directions read at arc length
-/// `reach` (the knot's size), less the push of the knots it touches (edges no longer than
-/// kTouchBand × `min_edge`). `incident` = incident_halfedges(graph)[knot].
-double knot_residual(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                     const class SurfaceDistance& distance, double contact, double friction, double reach,
-                     double min_edge);
-
-/// Σ of the unit directions of a knot's ropes at `reach`, less the push of touching knots.
-Vec3 knot_pull(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, double reach, double min_edge);
+/// The forces at a knot: its ropes' unit directions read at arc length `reach` (its size),
+/// the directions of the knots it touches (edges no longer than kTouchBand × `min_edge`), and
+/// its contact with the surface (within `contact`). `incident` = incident_halfedges(graph)[knot].
+KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
+                       const class SurfaceDistance& distance, double contact, double reach, double min_edge);
 
 }  // namespace ropenet

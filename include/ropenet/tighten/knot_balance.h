@@ -1,0 +1,42 @@
+// Force balance at a knot of a tied net (docs/design-notes.md, "Tighten"). Paper eq. (11) is the
+// balance of a rope sliding freely through its knots: one tension, the four unit tangents sum to
+// a push the surface can take. A net's knots are tied, so each of its four ropes may carry its
+// own tension; the net is balanced when tensions exist, none below `ratio` times the largest,
+// whose pull the surface (with friction) can take. ratio = 1 is the paper's condition.
+#pragma once
+
+#include <vector>
+
+#include "ropenet/core/mesh.h"
+
+namespace ropenet {
+
+struct KnotForces {
+  std::vector<Vec3> directions;  ///< unit directions of the knot's ropes, read over its size
+  std::vector<Vec3> touching;    ///< directions towards knots it touches (they push back)
+  Vec3 normal = Vec3::UnitZ();   ///< outward normal of the surface at the knot
+  bool in_contact = false;       ///< the knot rests on the surface
+};
+
+struct TiedBalance {
+  double residual = 0;           ///< of the best tensions, in units of the largest tension
+  std::vector<double> tensions;  ///< the best tensions, in [ratio, 1]
+  Vec3 force = Vec3::Zero();     ///< Σ tᵢ uᵢ less the touching knots' push
+};
+
+/// Residual of a force f on a point: off the surface |f|; on it the surface takes a push f_n
+/// into it and friction up to μ|f_n| sideways, so max(0, |f_t| − μ|f_n|) (|f| if f pulls away).
+double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction);
+
+/// f less what the touching knots can take: each pushes back along −u with any force ≥ 0.
+Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching);
+
+/// The tensions in [ratio, 1] that balance the knot best (a small convex problem, solved by
+/// cyclic coordinate descent).
+TiedBalance tied_balance(const KnotForces& knot, double friction, double ratio);
+
+/// The largest ratio in [0, 1] at which the knot balances within `tol` (−1 if none does):
+/// 1 means its ropes could share one tension, as a rope sliding through the knot would.
+double tension_evenness(const KnotForces& knot, double friction, double tol);
+
+}  // namespace ropenet

@@ -1,0 +1,79 @@
+// Tied-net balance at a knot: best tensions by coordinate descent, evenness by bisection.
+#include "ropenet/tighten/knot_balance.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ropenet {
+namespace {
+
+Vec3 net_force(const KnotForces& k, const std::vector<double>& t) {
+  Vec3 f = Vec3::Zero();
+  for (size_t i = 0; i < k.directions.size(); ++i) f += t[i] * k.directions[i];
+  return without_touching_push(f, k.touching);
+}
+
+// In units of the largest tension, so that scaling every tension down does not count.
+double residual_of(const KnotForces& k, const std::vector<double>& t, double friction) {
+  const double largest = *std::max_element(t.begin(), t.end());
+  return balance_residual(net_force(k, t), k.normal, k.in_contact, friction) / std::max(largest, 1e-12);
+}
+
+}  // namespace
+
+double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction) {
+  if (!in_contact) return f.norm();
+  const double fn = f.dot(normal);
+  if (fn > 0) return f.norm();  // pulled away from the surface: nothing holds it
+  const double ft = (f - fn * normal).norm();
+  return std::max(0.0, ft - friction * (-fn));
+}
+
+Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
+  for (int pass = 0; pass < (touching.size() > 1 ? 20 : 1); ++pass)
+    for (const Vec3& u : touching) f -= std::max(0.0, f.dot(u)) * u;
+  return f;
+}
+
+TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
+  TiedBalance best;
+  best.tensions.assign(k.directions.size(), 1.0);
+  double current = residual_of(k, best.tensions, friction);
+  // The residual is convex in each tension: a ternary search per coordinate, a few cycles.
+  for (int cycle = 0; cycle < 8 && current > 1e-12 && ratio < 1; ++cycle) {
+    for (size_t i = 0; i < best.tensions.size(); ++i) {
+      double lo = ratio, hi = 1;
+      std::vector<double> t = best.tensions;
+      for (int it = 0; it < 40; ++it) {
+        const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+        t[i] = a;
+        const double ra = residual_of(k, t, friction);
+        t[i] = b;
+        const double rb = residual_of(k, t, friction);
+        (ra <= rb ? hi : lo) = ra <= rb ? b : a;
+      }
+      t[i] = 0.5 * (lo + hi);
+      const double r = residual_of(k, t, friction);
+      if (r < current) {
+        current = r;
+        best.tensions = t;
+      }
+    }
+  }
+  best.residual = current;
+  best.force = net_force(k, best.tensions);
+  return best;
+}
+
+double tension_evenness(const KnotForces& k, double friction, double tol) {
+  if (tied_balance(k, friction, 1.0).residual <= tol) return 1.0;
+  if (tied_balance(k, friction, 0.0).residual > tol) return -1.0;
+  double lo = 0, hi = 1;  // balanced at lo, not at hi
+  for (int it = 0; it < 12; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (tied_balance(k, friction, mid).residual <= tol ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace ropenet
