@@ -1,6 +1,8 @@
 #!/bin/sh
-# Tightening per model: length before and after (unit frame), sweeps, max knot residual, time,
-# or why the net was not written. `bench/tighten.sh [MESH...]` (default: every shared model
+# Tightening per model: length before and after (unit frame), rounds of knot moves, max knot
+# residual (tied net, at the tension ratio used) and with one tension (paper eq. 11), least
+# tension evenness, tightness (eq. 14), max penetration, stage time — or why the net was not
+# written. `bench/tighten.sh [MESH...]` (default: every shared model
 # and built-in shape). Runs --stop-after tighten.
 set -eu
 cd "$(dirname "$0")/.."
@@ -12,7 +14,7 @@ if [ $# -eq 0 ]; then
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-printf '| model | before | after | sweeps | max residual | tighten s | result |\n|---|---:|---:|---:|---:|---:|---|\n'
+printf '| model | before | after | rounds | max residual | one-tension residual | min evenness | tightness | max penetration | tighten s | result |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n'
 for mesh in "$@"; do
   name=$(basename "$mesh")
   if "$bin" run "$mesh" --stop-after tighten --json-log -o "$tmp/out" 2>"$tmp/err"; then
@@ -20,7 +22,9 @@ for mesh in "$@"; do
 import json, sys
 name, path = sys.argv[1:3]
 j = json.load(open(path)); t = j["tightening"]
-print(f"| {name} | {t['length_before_unit']:.2f} | {t['length_after_unit']:.2f} | {t['sweeps']} | {t['max_residual']:.3f} | {j['timings_s']['tighten']:.2f} | written, balanced |")
+print(f"| {name} | {t['length_before_unit']:.2f} | {t['length_after_unit']:.2f} | {t['rounds']} | {t['max_residual']:.3f} | "
+      f"{t['max_equal_tension_residual']:.3f} | {t['min_tension_evenness']:.2f} | {t['tightness_max']:.3f} | "
+      f"{t['max_penetration_unit']:.4f} | {j['timings_s']['tighten']:.2f} | written, balanced |")
 PY
   else
     python3 - "$name" "$tmp/err" <<'PY'
@@ -34,7 +38,7 @@ for line in open(path):
         if e.get("event") == "stage_end" and e.get("stage") == "select": pass
     elif line.startswith("ropenet: error:"):
         reason = line[len("ropenet: error: "):]
-print(f"| {name} | | | | | | not written: {reason} |")
+print(f"| {name} | | | | | | | | | | not written: {reason} |")
 PY
   fi
 done

@@ -29,8 +29,7 @@ int main(int argc, char** argv) {
     const KnotForces kf = knot_forces(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, t.stats.knot_size, t.stats.min_edge_length);
     const double res = tied_balance(kf, to.friction, to.tension_ratio).residual;
     const auto q = dist.query(t.graph.nodes[k]);
-    const auto rot = rotation_from_geometry(t.graph, k, q.normal, 0.01);
-    const bool kept = rot && same_cyclic_order(*rot, r.net->rotation[k]);
+    const bool kept = geometry_allows_rotation(t.graph, k, q.normal, 0.01, r.net->rotation[k], kBundleAngle);
     const Vec3 moved = t.graph.nodes[k] - r.net->nodes[k];
     std::printf("knot %3d res %.3f d %.4f moved %.4f layout %d  edges:", k, res, q.signed_distance, moved.norm(), kept);
     for (const auto& h : inc[k]) std::printf(" %d(%.3f)", h.edge, polyline_length(t.graph.edges[h.edge].polyline));

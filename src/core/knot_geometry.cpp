@@ -77,6 +77,30 @@ int rotation_index(const std::array<HalfEdgeRef, 4>& rot, HalfEdgeRef h) {
   return -1;
 }
 
+bool geometry_allows_rotation(const RopeGraph& graph, int node, const Vec3& normal, double reach,
+                              const std::array<HalfEdgeRef, 4>& rotation, double tie_angle) {
+  if (normal.norm() == 0) return false;
+  const Vec3 n = normal.normalized();
+  const Vec3 x = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  const Vec3 y = n.cross(x);
+  std::array<double, 4> angle;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 d = halfedge_direction(graph, rotation[i], reach);
+    const Vec3 t = d - d.dot(n) * n;
+    if (t.norm() < 1e-12) return false;
+    angle[i] = std::atan2(t.dot(y), t.dot(x));
+  }
+  // Counter-clockwise steps from each to the next; in the right order they add up to one
+  // turn. A step just short of a full turn is a tie taken the other way round.
+  double turn = 0;
+  for (int i = 0; i < 4; ++i) {
+    double step = std::fmod(angle[(i + 1) % 4] - angle[i] + 4 * M_PI, 2 * M_PI);
+    if (step > 2 * M_PI - tie_angle) step -= 2 * M_PI;
+    turn += step;
+  }
+  return std::abs(turn - 2 * M_PI) < 1e-6;
+}
+
 bool same_cyclic_order(const std::array<HalfEdgeRef, 4>& a, const std::array<HalfEdgeRef, 4>& b) {
   const int shift = rotation_index(b, a[0]);
   if (shift < 0) return false;

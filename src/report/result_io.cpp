@@ -326,6 +326,10 @@ std::string result_to_json(const RunResult& r) {
                        {"rounds", t.rounds},                    {"knot_moves", t.knot_moves},
                        {"rejected_moves", t.rejected_moves},    {"blocked_edges", t.blocked_edges},
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
+                       {"max_equal_tension_residual", t.max_equal_tension_residual},
+                       {"tension_ratio", t.tension_ratio},      {"min_tension_evenness", t.min_evenness},
+                       {"mean_tension_evenness", t.mean_evenness},
+                       {"min_edge_length_unit", t.min_edge_length}, {"touching_edges", t.touching_edges},
                        {"friction", t.friction},                {"knot_size_unit", t.knot_size},
                        {"rope_radius_unit", rope_radius_unit(r.intake, r.options)},
                        {"converged", t.converged},              {"layout_kept", t.layout_kept},
@@ -498,6 +502,8 @@ LoadedResult load_result_folder(const std::string& dir) {
     if (j.contains("tightening")) {
       out.friction = j["tightening"].value("friction", 0.0);
       out.knot_size_unit = j["tightening"].value("knot_size_unit", 0.0);
+      out.tension_ratio = j["tightening"].value("tension_ratio", 1.0);
+      out.min_edge_length_unit = j["tightening"].value("min_edge_length_unit", 0.0);
       out.rope_radius_unit = j["tightening"].value("rope_radius_unit", 0.0);
     }
     const std::string surface = j.value("surface", std::string("surface.obj"));

@@ -118,6 +118,7 @@ void check_rotation(Context& c) {
     return;
   }
   std::vector<int> wrong_set, wrong_order, ambiguous;
+  int bundled = 0;
   for (int n = 0; n < g.num_nodes(); ++n) {
     std::vector<HalfEdgeRef> listed(g.rotation[n].begin(), g.rotation[n].end());
     auto key = [](HalfEdgeRef h) { return std::make_pair(h.edge, h.end); };
@@ -131,8 +132,15 @@ void check_rotation(Context& c) {
     }
     const Vec3 normal = outward_normal(*c.tree, g.nodes[n], c.opt.on_surface_unit);
     c.geometric_rotation[n] = rotation_from_geometry(g, n, normal, c.opt.tangent_reach_unit);
+    if (c.geometric_rotation[n] && same_cyclic_order(*c.geometric_rotation[n], g.rotation[n])) continue;
+    // Ropes lying side by side (a tightened net bundles ropes that share a route) may be in
+    // either order; what is left must still be the file's order.
+    if (geometry_allows_rotation(g, n, normal, c.opt.tangent_reach_unit, g.rotation[n], kBundleAngle)) {
+      ++bundled;
+      continue;
+    }
     if (!c.geometric_rotation[n]) ambiguous.push_back(n);
-    else if (!same_cyclic_order(*c.geometric_rotation[n], g.rotation[n])) wrong_order.push_back(n);
+    else wrong_order.push_back(n);
   }
   if (!wrong_set.empty())
     c.fail("rotation", "rotation does not list the knot's own 4 half-edges at knots " + list_ids(wrong_set));
@@ -141,7 +149,8 @@ void check_rotation(Context& c) {
                            list_ids(wrong_order));
   else if (!ambiguous.empty())
     c.fail("rotation", "two rope edges leave in the same direction at knots " + list_ids(ambiguous));
-  else c.pass("rotation", "file rotation = counter-clockwise order seen from outside, at every knot");
+  else c.pass("rotation", "file rotation = counter-clockwise order seen from outside, at every knot" +
+                             (bundled ? " (" + std::to_string(bundled) + " with ropes side by side)" : std::string()));
 }
 
 // The rotation to judge turns by: the geometry's where it is clear, else the file's.
@@ -220,8 +229,10 @@ void check_penetration(Context& c) {
                                  " (unit frame) into the object");
 }
 
-// Knots: Σ of the four unit tangents has no tangential part on the surface (the surface can
-// only push outwards) and vanishes off it. Interior polyline points off the surface are straight.
+// Knots: tensions exist, each at least the file's tension_ratio of the largest at that knot
+// (1: one tension, the paper's eq. 11), whose pull the surface can take — only a push outwards
+// and friction within μ — or that cancel off the surface. Interior polyline points off the
+// surface are straight.
 void check_balance(Context& c) {
   if (!c.result.completed_stage("tighten")) {
     c.skip("balance", "the net is not tightened yet");
@@ -233,13 +244,18 @@ void check_balance(Context& c) {
   const double mu = c.result.friction, reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;
   double worst = 0;
   int worst_knot = -1;
+  const double touch = c.result.min_edge_length_unit * kTouchBand;
   for (int n = 0; n < c.graph.num_nodes(); ++n) {
-    Vec3 sum = Vec3::Zero();
-    for (const HalfEdgeRef& h : c.incident[n]) sum += halfedge_direction(c.graph, h, reach);
+    KnotForces knot;
+    for (const HalfEdgeRef& h : c.incident[n]) {
+      knot.directions.push_back(halfedge_direction(c.graph, h, reach));
+      if (polyline_length(c.graph.edges[h.edge].polyline) <= touch) knot.touching.push_back(knot.directions.back());
+    }
     const TriangleTree::Closest cl = c.tree->closest_point(c.graph.nodes[n]);
     const double d = std::sqrt(cl.squared_distance);
-    const Vec3 normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
-    const double residual = balance_residual(sum, normal, d <= contact, mu);
+    knot.normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
+    knot.in_contact = d <= contact;
+    const double residual = tied_balance(knot, mu, c.result.tension_ratio).residual;
     if (residual > worst) {
       worst = residual;
       worst_knot = n;

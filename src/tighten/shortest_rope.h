@@ -14,7 +14,7 @@ struct ShortenOptions {
   /// pull is at most μ times its pull into the surface (κ_g ≤ μ κ_n); 0 = frictionless,
   /// the rope then becomes the shortest path.
   double friction = 0;
-  int max_iterations = 40;
+  int max_iterations = 200;
   double move_tol = 1e-6;     ///< converged when no point moves more than this
 };
 

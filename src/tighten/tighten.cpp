@@ -62,80 +62,82 @@ class KnotRelaxer {
   KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
   double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
 
-  // One Newton-sized step of knot k along its ropes' resultant, halved until the length of its
-  // edges goes down without crossing the object or changing any knot's layout. True if moved.
+  // Moves knot k out of imbalance: first along what is left of its ropes' pull once the
+  // surface and friction have taken their share (the way the net slides, shortening it), by
+  // a Newton-sized step; if that leaves it no better balanced (a knot sliding off a convex
+  // part), against it — the tied net is then balanced a little uphill. Steps are halved until
+  // the residuals at k and its neighbours go down without crossing the object, knots passing
+  // into each other, a layout changing, or the net growing longer than it started.
   bool move_knot(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
     const Vec3 normal = outward_at(q, knot);
-    const bool touching = q.signed_distance <= contact_;
-    // The pull of the best tensions the tied knot can have: what is left of it moves the knot.
     const Vec3 pull = tied_balance(forces(k), opt_.friction, opt_.tension_ratio).force;
-    const double worst_before = worst_residual_around(k);
-    // On the surface only the sideways pull moves it; pulled away, it lifts off.
-    const bool stays_on = touching && pull.dot(normal) < 0;
+    const bool stays_on = q.signed_distance <= contact_ && pull.dot(normal) < 0;
     Vec3 drive = pull;
     if (stays_on) {
-      // Friction takes up to μ times the push into the surface; only the excess moves the
-      // knot, so it stops where friction holds it instead of sliding on to the length minimum.
+      // Friction takes up to μ times the push into the surface; only the excess moves it.
       const Vec3 sideways = pull - pull.dot(normal) * normal;
       const double excess = sideways.norm() - opt_.friction * -pull.dot(normal);
       if (excess <= 0) return false;
       drive = sideways * (excess / sideways.norm());
     }
-    // The length's Hessian at a knot is about Σ (I − u uᵀ)/L_e: a Newton step is drive / Σ 1/L_e
-    // in each direction the ropes do not already pin.
+    // The length's Hessian at a knot is about Σ (I − u uᵀ)/L_e: a Newton step is drive / Σ 1/L_e.
     double inverse_length = 0, shortest = 1e300;
     for (const HalfEdgeRef& h : incident_[k]) {
       const double l = std::max(polyline_length(net_.edges[h.edge].polyline), 1e-9);
       inverse_length += 1 / l;
       shortest = std::min(shortest, l);
     }
-    Vec3 step = drive * (2 / inverse_length);
+    Vec3 newton = drive * (2 / inverse_length);
     const double cap = std::min(0.25 * shortest, max_step_);
-    if (step.norm() > cap) step *= cap / step.norm();
+    if (newton.norm() > cap) newton *= cap / newton.norm();
 
     const std::vector<int> edges = incident_edges(k);
     std::vector<Polyline> saved;
-    std::vector<double> saved_length;
-    for (int e : edges) {
-      saved.push_back(net_.edges[e].polyline);
-      saved_length.push_back(polyline_length(saved.back()));
-    }
-    const double before = edges_length(edges);
-    for (int attempt = 0; attempt < 6; ++attempt, step *= 0.5) {
-      if (step.norm() < 1e-9) break;
-      Vec3 moved = knot + step;
-      moved = stays_on ? dist_.push_out(dist_.query(moved).closest + opt_.rope_radius * outward_at(dist_.query(moved), moved),
-                                        opt_.rope_radius)
-                       : dist_.push_out(moved, opt_.rope_radius);
-      if (segment_crosses_object(dist_, knot, moved)) continue;
-      net_.nodes[k] = moved;
-      bool ok = true;
-      for (size_t i = 0; i < edges.size() && ok; ++i) ok = drag_edge(edges[i], saved[i]) && shorten(edges[i]);
-      // Knots may come to touch but not pass into each other.
-      for (size_t i = 0; i < edges.size() && ok; ++i) {
-        const double l = polyline_length(net_.edges[edges[i]].polyline);
-        ok = l >= min_edge_ || l >= saved_length[i];
+    for (int e : edges) saved.push_back(net_.edges[e].polyline);
+    const double worst_before = worst_residual_around(k);
+    const double edges_before = edges_length(edges);
+    for (const double sense : {1.0, -1.0}) {
+      Vec3 step = sense * newton;
+      for (int attempt = 0; attempt < 6 && step.norm() > 1e-9; ++attempt, step *= 0.5) {
+        const Vec3 moved = place_knot(knot + step, stays_on);
+        if (segment_crosses_object(dist_, knot, moved)) continue;
+        net_.nodes[k] = moved;
+        bool ok = true;
+        for (size_t i = 0; i < edges.size() && ok; ++i) ok = drag_edge(edges[i], saved[i]) && shorten(edges[i]);
+        // Knots may come to touch but not pass into each other.
+        for (size_t i = 0; i < edges.size() && ok; ++i) {
+          const double l = polyline_length(net_.edges[edges[i]].polyline);
+          ok = l >= min_edge_ || l >= polyline_length(saved[i]);
+        }
+        const double longer = edges_length(edges) - edges_before;
+        if (ok && total_length_ + longer <= length_limit_ && layouts_kept_around(k) &&
+            worst_residual_around(k) < worst_before) {
+          total_length_ += longer;
+          ++accepted_;
+          return true;
+        }
+        net_.nodes[k] = knot;
+        for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
       }
-      if (ok && edges_length(edges) <= before + 1e-12 && layouts_kept_around(k) &&
-          worst_residual_around(k) < worst_before) {
-        ++accepted_;
-        return true;
-      }
-      net_.nodes[k] = knot;
-      for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
     }
     ++rejected_;
     return false;
+  }
+
+  // The net may not end longer than this (the initial net, lifted to the rope's clearance).
+  void limit_length(double limit) {
+    length_limit_ = limit;
+    total_length_ = net_.total_length();
   }
 
   // The knot's ropes still leave it in the net's counter-clockwise order.
   bool layout_kept(int k) const {
     if (net_.rotation.size() != net_.nodes.size()) return true;
     const SurfaceDistance::Query q = dist_.query(net_.nodes[k]);
-    const auto rot = rotation_from_geometry(net_, k, outward_at(q, net_.nodes[k]), opt_.layout_reach);
-    return rot && same_cyclic_order(*rot, net_.rotation[k]);
+    return geometry_allows_rotation(net_, k, outward_at(q, net_.nodes[k]), opt_.layout_reach, net_.rotation[k],
+                                    kBundleAngle);
   }
 
  private:
@@ -144,6 +146,13 @@ class KnotRelaxer {
     double worst = residual(k);
     for (const HalfEdgeRef& h : incident_[k]) worst = std::max(worst, residual(net_.edges[h.edge].ends[1 - h.end]));
     return worst;
+  }
+
+  // A knot's trial position: on the offset surface if it stays there, else just outside it.
+  Vec3 place_knot(const Vec3& p, bool on_surface) const {
+    if (!on_surface) return dist_.push_out(p, opt_.rope_radius);
+    const SurfaceDistance::Query q = dist_.query(p);
+    return dist_.push_out(q.closest + opt_.rope_radius * outward_at(q, p), opt_.rope_radius);
   }
 
   std::vector<int> incident_edges(int k) const {
@@ -212,6 +221,7 @@ class KnotRelaxer {
   ShortenOptions shorten_;
   std::vector<bool> guarded_;
   double knot_size_ = 0, min_edge_ = 0, contact_ = 0, max_step_ = 0;
+  double length_limit_ = 1e300, total_length_ = 0;
   int blocked_ = 0, accepted_ = 0, rejected_ = 0;
 };
 
@@ -266,8 +276,13 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.length_before = result.graph.total_length();
   relax.shorten_all();
   relax.record_layout();
+  relax.limit_length(st.length_before);
   const int knots = result.graph.num_nodes();
-  for (st.rounds = 0; opt.move_knots && st.rounds < opt.max_rounds; ++st.rounds) {
+  // Rounds until balanced, until no knot can move, or until ten rounds bring the worst
+  // residual down by less than 1 % (knots that only shuffle about a stuck one).
+  double best_worst = 1e300;
+  int stalled = 0;
+  for (st.rounds = 0; opt.move_knots && st.rounds < opt.max_rounds && stalled < 10; ++st.rounds) {
     int moved = 0;
     double worst = 0;
     for (int k = 0; k < knots; ++k) {
@@ -277,6 +292,8 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
       if (r > 0.5 * opt.residual_tol && relax.move_knot(k)) ++moved;
     }
     if (worst <= opt.residual_tol || moved == 0) break;
+    stalled = worst < 0.99 * best_worst ? 0 : stalled + 1;
+    best_worst = std::min(best_worst, worst);
   }
   st.length_after = result.graph.total_length();
   st.knot_moves = relax.accepted();

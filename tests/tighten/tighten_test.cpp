@@ -1,7 +1,7 @@
 // Tightening: what holds on every net (no penetration, clearance, length never grows, edges
-// between fixed knots no longer than the exact geodesic) and the analytic case of great
-// circles that must not move. (Reaching balance on every net is not achieved yet: see
-// docs/design-notes.md, "Tighten".)
+// between fixed knots no longer than the exact geodesic), the analytic case of great circles
+// that must not move, and balanced nets that pass `validate`. (Balance is not reached on every
+// net yet: see docs/design-notes.md, "Tighten".)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +10,10 @@
 #include "report/great_circles.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/pipeline.h"
+#include "ropenet/report/result_io.h"
+#include "ropenet/report/validate.h"
 #include "ropenet/tighten/tighten.h"
+#include "support/test_support.h"
 
 namespace ropenet {
 namespace {
@@ -52,7 +55,7 @@ TEST(Tighten, NeverPenetratesAndNeverLengthens) {
     TriMesh mesh;
     const RopeGraph net = selected_net(shape, mesh);
     TightenOptions opt;
-    opt.max_sweeps = 150;  // the properties hold at every sweep; no need to converge
+    opt.max_rounds = 20;  // the properties hold after every move; no need to converge
     const TightenResult t = tighten_net(mesh, net, opt);
     EXPECT_LE(t.stats.length_after, t.stats.length_before + 1e-9);
     EXPECT_EQ(t.graph.num_nodes(), net.num_nodes());
@@ -71,8 +74,6 @@ TEST(Tighten, EdgesBetweenFixedKnotsAreNoLongerThanTheExactGeodesic) {
   opt.rope_radius = 1e-3;
   opt.friction = 0;
   opt.move_knots = false;
-  opt.levels = 4;  // coarse to fine: the edges straighten in far fewer sweeps
-  opt.max_sweeps = 300;
   const TightenResult t = tighten_net(mesh, net, opt);
   const double spacing = mean_edge_length(mesh);
   // Every third edge: an exact geodesic query builds CGAL's whole sequence tree.
@@ -81,7 +82,7 @@ TEST(Tighten, EdgesBetweenFixedKnotsAreNoLongerThanTheExactGeodesic) {
     if (edge.ends[0] == edge.ends[1]) continue;  // a closed loop edge has no single geodesic
     const double exact = cgal::exact_geodesic_distances(mesh, t.graph.nodes[edge.ends[0]],
                                                         {t.graph.nodes[edge.ends[1]]})[0];
-    EXPECT_LE(polyline_length(edge.polyline), exact * 1.01 + spacing) << "edge " << e;
+    EXPECT_LE(polyline_length(edge.polyline), exact * 1.01 + 0.1 * spacing) << "edge " << e;
   }
 }
 
@@ -94,6 +95,24 @@ TEST(Tighten, PipelineWritesOnlyBalancedNets) {
   EXPECT_TRUE(r.tightening->converged);
   EXPECT_TRUE(r.tightening->layout_kept);
   EXPECT_LE(r.tightening->max_residual, 0.02);
+}
+
+TEST(Tighten, BalancedNetsPassValidate) {
+  for (const char* shape : {"sphere", "torus", "capsule"}) {
+    SCOPED_TRACE(shape);
+    RunOptions opt;
+    opt.stop_after = Stage::kTighten;
+    const RunResult r = run_pipeline(load_input(std::string("shape:") + shape), shape, opt);
+    ASSERT_TRUE(r.tightening.has_value());
+    EXPECT_LE(r.tightening->length_after, r.tightening->length_before);
+    EXPECT_GE(r.tightening->min_evenness, r.tightening->tension_ratio);
+    ASSERT_TRUE(r.metrics.max_penetration_unit.has_value());
+    EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
+    const std::string dir = testing::scratch_dir("tighten") + "/" + shape;
+    write_result_folder(r, dir);
+    const ValidationReport report = validate_result(load_result_folder(dir));
+    EXPECT_TRUE(report.ok()) << report.text();
+  }
 }
 
 }  // namespace

@@ -27,6 +27,12 @@ Vec3 outward_normal(const TriangleTree& tree, const Vec3& p, double on_surface);
 std::optional<std::array<HalfEdgeRef, 4>> rotation_from_geometry(
     const RopeGraph& graph, int node, const Vec3& normal, double reach, double min_angle = 1e-3);
 
+/// True if the geometry allows `rotation` as the counter-clockwise order about `normal`: the
+/// directions, taken in that order, turn once round, where ropes leaving within `tie_angle`
+/// of each other (lying side by side) may be taken in either order.
+bool geometry_allows_rotation(const RopeGraph& graph, int node, const Vec3& normal, double reach,
+                              const std::array<HalfEdgeRef, 4>& rotation, double tie_angle);
+
 /// True if `a` and `b` hold the same cyclic order (a rotation of one another).
 bool same_cyclic_order(const std::array<HalfEdgeRef, 4>& a, const std::array<HalfEdgeRef, 4>& b);
 

@@ -1,20 +1,19 @@
-// Tightening (paper §5.1, Algorithm 1): the total rope length is minimised over the knots'
-// positions, each edge being the shortest path between its knots that keeps the rope's centre
-// line at least its radius outside the object — on the (offset) surface where it wraps,
-// straight where it spans a hollow. As in the paper the two alternate, but faster: each edge
-// is shortened between its fixed knots by projected Newton steps on a block-tridiagonal
-// system (exact per step, a few steps per edge) instead of heat-method paths through a
-// tetrahedral mesh; each knot then moves along the length gradient −Σ unit tangents (eq. 11)
-// by a Newton-sized step with back-tracking, and its four edges are shortened again. No step
-// may carry a point or a segment through the object or change the order of the ropes at a
-// knot. It stops on force balance.
+// Tightening (paper §5.1, Algorithm 1). Each edge becomes the shortest rope between its knots
+// that keeps the centre line at least the rope's radius outside the object — on the (offset)
+// surface where it wraps, straight where it spans a hollow — by projected Newton steps on a
+// block-tridiagonal system (tighten/shortest_rope) instead of the paper's heat-method paths
+// through a tetrahedral mesh. Knots out of balance then move by Newton-sized steps with
+// back-tracking, their edges shortened again; no step may carry a point or a segment through
+// the object, let knots pass into each other, or change the order of the ropes at a knot.
+// It stops on force balance, not on a step count.
 //
-// Friction (paper Fig. 33d, §7): a frictionless knot slides off every bulbous end it is draped
-// over (a cap over a ball behind a neck is a maximum of its length, not a minimum), and no net
-// holds then. With Coulomb friction μ a knot in contact stays where the sideways pull of its
-// ropes is at most μ times their pull into the surface; that is also how a real net sits. The
-// rope between knots is frictionless, so edges are true shortest paths. μ = 0 gives the
-// frictionless net.
+// Balance (docs/design-notes.md, "Tighten"): the paper's condition — the four unit tangents
+// sum to a push the surface can take, one tension through the knot — has no stable solution
+// on convex parts (a net over a ball or a cap slides off as its length goes down), so a tied
+// net is asked for instead: each rope at a knot may carry its own tension, none below
+// `tension_ratio` of the largest (ratio 1 is the paper's condition, and the figures report it
+// too). Knots have Coulomb friction μ with the object over their own size; the rope between
+// knots is frictionless, so edges are true shortest paths.
 #pragma once
 
 #include <string>
@@ -39,9 +38,10 @@ struct TightenOptions {
   /// geodesic, as assistant curves often are) collapses to zero-length edges.
   double min_edge_length = 0;
   /// Tied net: each rope at a knot may carry its own tension, down to this fraction of the
-  /// largest (1: one tension, the paper's balance of a rope sliding through its knots).
-  double tension_ratio = 0.5;
-  double residual_tol = 0.02;  ///< force-balance residual at a knot (see knot_residual)
+  /// largest (1: one tension, the paper's balance of a rope sliding through its knots). A
+  /// quarter: no rope is near slack, and every net whose knots are not one-sided can hold.
+  double tension_ratio = 0.25;
+  double residual_tol = 0.02;  ///< force-balance residual at a knot (tied_balance, units of tension)
   int max_rounds = 200;        ///< rounds of knot moves (each knot once per round)
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
   /// Arc length at which the order of the ropes round a knot is read (the validator's).
@@ -83,6 +83,9 @@ struct TightenResult {
 };
 
 TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const TightenOptions& options = {});
+
+/// Ropes leaving a knot within this angle (radians) lie side by side: either order is theirs.
+constexpr double kBundleAngle = 0.05;
 
 /// An edge at most this many times min_edge_length long counts as two knots touching.
 constexpr double kTouchBand = 1.25;
