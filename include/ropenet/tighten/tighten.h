@@ -1,52 +1,71 @@
-// Tightening (paper §5.1, Algorithm 1): the total rope length is minimised over the knots'
-// positions, each edge being the shortest path between its knots that keeps the rope's centre
-// line at least its radius outside the object — on the (offset) surface where it wraps,
-// straight where it spans a hollow. Instead of the paper's alternation of L-BFGS on the knots
-// and heat-method paths through a tetrahedral mesh of the outside, every rope point is relaxed
-// together: interior points towards the middle of their neighbours, knots to the geometric
-// median of theirs (Weiszfeld), each then pushed back out of the offset surface; coarse to
-// fine. No move may carry a segment through the object. It stops on force balance.
+// Tightening (paper §5.1, Algorithm 1). Each edge becomes the shortest rope between its knots
+// that keeps the centre line at least the rope's radius outside the object — on the (offset)
+// surface where it wraps, straight where it spans a hollow — by projected Newton steps on a
+// block-tridiagonal system (tighten/shortest_rope) instead of the paper's heat-method paths
+// through a tetrahedral mesh. Knots out of balance then move by Newton-sized steps with
+// back-tracking, their edges shortened again; no step may carry a point or a segment through
+// the object, let knots pass into each other, or change the order of the ropes at a knot.
+// It stops on force balance, not on a step count.
 //
-// Friction (paper Fig. 33d, §7): a taut rope with no friction slides off every bulbous end it
-// is draped over (a cap over a ball behind a neck is a maximum of its length, not a minimum),
-// and no net holds then. With Coulomb friction μ a rope point in contact stays where the
-// sideways pull is at most μ times the pull into the surface; that is also how a real net sits.
-// μ = 0 gives the frictionless geodesic net.
+// Balance (docs/design-notes.md, "Tighten"): the paper's condition — the four unit tangents
+// sum to a push the surface can take, one tension through the knot — has no stable solution
+// on convex parts (a net over a ball or a cap slides off as its length goes down), so a tied
+// net is asked for instead: each rope at a knot may carry its own tension, none below
+// `tension_ratio` of the largest (ratio 1 is the paper's condition, and the figures report it
+// too). Knots have Coulomb friction μ with the object over their own size; the rope between
+// knots is frictionless, so edges are true shortest paths.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "ropenet/core/rope_graph.h"
+#include "ropenet/tighten/knot_balance.h"
 
 namespace ropenet {
 
 struct TightenOptions {
   double rope_radius = 0.005;  ///< centre line's clearance from the surface (unit frame)
-  double spacing = 0;          ///< rope points this far apart at the finest level; 0 = mean edge
-  int levels = 1;              ///< coarse-to-fine levels (spacing doubles per level up)
-  double friction = 0.3;       ///< Coulomb μ between rope and object (nylon on stone ≈ 0.3–0.5)
+  double spacing = 0;          ///< rope points this far apart; 0 = the mesh's mean edge length
+  double friction = 0.3;       ///< Coulomb μ between knot and object (nylon on stone ≈ 0.3–0.5)
   /// A knot is not a point: it presses on the surface over about its own size, so its
   /// balance is judged with the ropes' directions at this arc length from it (unit frame;
   /// 0 = 6 rope radii, a twisted knot's size).
   double knot_size = 0;
-  double residual_tol = 0.02;  ///< force-balance residual at a knot (see knot_residual)
-  double move_tol = 1e-6;      ///< a level is done when no point moves more than this
-  int max_sweeps = 1500;       ///< per level
+  /// Two knots cannot come closer than their size: an edge no longer than this is two knots
+  /// touching, which push each other apart (unit frame; 0 = the knot size). Without it a net
+  /// whose ropes can shorten by sliding knots together (a closed run of curves that is not a
+  /// geodesic, as assistant curves often are) collapses to zero-length edges.
+  double min_edge_length = 0;
+  /// Tied net: each rope at a knot may carry its own tension, down to this fraction of the
+  /// largest (1: one tension, the paper's balance of a rope sliding through its knots). A
+  /// quarter: no rope is near slack, and every net whose knots are not one-sided can hold.
+  double tension_ratio = 0.25;
+  double residual_tol = 0.02;  ///< force-balance residual at a knot (tied_balance, units of tension)
+  int max_rounds = 200;        ///< rounds of knot moves (each knot once per round)
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
-  int threads = 0;             ///< reserved; the relaxation is sequential (Gauss–Seidel)
+  /// Arc length at which the order of the ropes round a knot is read (the validator's).
+  double layout_reach = 0.01;
 };
 
 struct TightenStats {
   double length_before = 0;   ///< unit frame, the initial net lifted to the rope's clearance
   double length_after = 0;
-  int sweeps = 0;             ///< over all levels
-  int rejected_moves = 0;     ///< moves refused because a segment would cross the object
-  double max_residual = 0;    ///< largest knot residual at the end
+  int rounds = 0;             ///< rounds of knot moves
+  int knot_moves = 0;         ///< accepted knot moves
+  int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
+  int blocked_edges = 0;      ///< edge shortenings stopped because every step crossed the object
+  double max_residual = 0;    ///< largest knot residual at the end (tied, at tension_ratio)
+  double max_equal_tension_residual = 0;  ///< the same with one tension (paper eq. 11)
+  double min_evenness = 0;    ///< smallest tension_evenness over the knots (1: one tension)
+  double mean_evenness = 0;
+  double tension_ratio = 0;   ///< as used
   double mean_residual = 0;
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
   double friction = 0;        ///< as used
   double knot_size = 0;       ///< as used (unit frame)
+  double min_edge_length = 0; ///< as used (unit frame)
+  int touching_edges = 0;     ///< edges whose knots touch (length ≤ kTouchBand × min_edge_length)
   // Figures of the result (paper §6.2), filled by the pipeline (tighten/net_metrics.h).
   double tightness_max = 0;    ///< eq. (14)
   double tightness_min = 0;    ///< the loosest sampled edge
@@ -65,15 +84,16 @@ struct TightenResult {
 
 TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const TightenOptions& options = {});
 
-/// Residual of a point's force balance with unit tension in each rope: f = Σ unit directions
-/// to its neighbours. Off the surface the residual is |f|; touching it (within `contact`) the
-/// surface takes a push f_n into it and friction up to μ|f_n| sideways, so the residual is
-/// max(0, |f_t| − μ|f_n|) (|f| if f pulls away from the surface).
-double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, double friction);
+/// Ropes leaving a knot within this angle (radians) lie side by side: either order is theirs.
+constexpr double kBundleAngle = 0.05;
 
-/// A knot's residual: balance_residual of Σ of its ropes' unit directions read at arc length
-/// `reach` (the knot's size). `incident` = incident_halfedges(graph)[knot].
-double knot_residual(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                     const class SurfaceDistance& distance, double contact, double friction, double reach);
+/// An edge at most this many times min_edge_length long counts as two knots touching.
+constexpr double kTouchBand = 1.25;
+
+/// The forces at a knot: its ropes' unit directions read at arc length `reach` (its size),
+/// the directions of the knots it touches (edges no longer than kTouchBand × `min_edge`), and
+/// its contact with the surface (within `contact`). `incident` = incident_halfedges(graph)[knot].
+KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
+                       const class SurfaceDistance& distance, double contact, double reach, double min_edge);
 
 }  // namespace ropenet
