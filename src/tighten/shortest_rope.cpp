@@ -68,6 +68,21 @@ Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, do
   for (int i = 1; i < pieces; ++i)
     out.push_back(distance.push_out(point_at_arc_length(line, length * i / pieces), clearance));
   out.push_back(line.back());
+  // A chord between two points outside may still cut an edge or corner of the object: split
+  // it at its middle, pushed out, until none does (a few levels suffice at this spacing).
+  for (int level = 0; level < 8; ++level) {
+    Polyline split = {out.front()};
+    bool changed = false;
+    for (size_t i = 1; i < out.size(); ++i) {
+      if (segment_crosses_object(distance, out[i - 1], out[i])) {
+        split.push_back(distance.push_out(0.5 * (out[i - 1] + out[i]), clearance));
+        changed = true;
+      }
+      split.push_back(out[i]);
+    }
+    out.swap(split);
+    if (!changed) break;
+  }
   return out;
 }
 

@@ -97,18 +97,22 @@ TEST(Tighten, PipelineWritesOnlyBalancedNets) {
   EXPECT_LE(r.tightening->max_residual, 0.02);
 }
 
+// The objects whose nets balance today (docs/benchmarks.md lists the others and why not).
 TEST(Tighten, BalancedNetsPassValidate) {
-  for (const char* shape : {"sphere", "torus", "capsule"}) {
-    SCOPED_TRACE(shape);
+  const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell",
+                                           testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
+                                           testing::mesh_path("torus.obj")};
+  for (const std::string& input : inputs) {
+    SCOPED_TRACE(input);
     RunOptions opt;
     opt.stop_after = Stage::kTighten;
-    const RunResult r = run_pipeline(load_input(std::string("shape:") + shape), shape, opt);
+    const RunResult r = run_pipeline(load_input(input), input, opt);
     ASSERT_TRUE(r.tightening.has_value());
     EXPECT_LE(r.tightening->length_after, r.tightening->length_before);
     EXPECT_GE(r.tightening->min_evenness, r.tightening->tension_ratio);
     ASSERT_TRUE(r.metrics.max_penetration_unit.has_value());
     EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
-    const std::string dir = testing::scratch_dir("tighten") + "/" + shape;
+    const std::string dir = testing::scratch_dir("tighten") + "/net";
     write_result_folder(r, dir);
     const ValidationReport report = validate_result(load_result_folder(dir));
     EXPECT_TRUE(report.ok()) << report.text();
