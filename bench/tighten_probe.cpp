@@ -1,5 +1,6 @@
 // Diagnostic: runs the pipeline to selection, tightens, prints each knot's residual and state.
 // `build/bench/tighten_probe MESH [max_rounds] [friction]`
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -33,6 +34,15 @@ int main(int argc, char** argv) {
     const Vec3 moved = t.graph.nodes[k] - r.net->nodes[k];
     std::printf("knot %3d res %.3f d %.4f moved %.4f layout %d  edges:", k, res, q.signed_distance, moved.norm(), kept);
     for (const auto& h : inc[k]) std::printf(" %d(%.3f)", h.edge, polyline_length(t.graph.edges[h.edge].polyline));
+    if (res > 0.02) {
+      const Vec3 n = kf.normal, x = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized(), y = n.cross(x);
+      std::printf("    contact %d angles:", kf.in_contact);
+      for (const Vec3& u : kf.directions)
+        std::printf(" %.0f(%.2f)", std::atan2(u.dot(y), u.dot(x)) * 180 / M_PI, u.dot(n));
+      std::printf("  tensions:");
+      for (double t : tied_balance(kf, to.friction, to.tension_ratio).tensions) std::printf(" %.2f", t);
+      std::printf("\n");
+    }
     std::printf("\n");
   }
 }
