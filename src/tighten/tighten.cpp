@@ -51,6 +51,24 @@ class KnotRelaxer {
     for (int e = 0; e < net_.num_edges(); ++e) shorten(e);
   }
 
+  // Ropes are not obstacles to one another in the shortener, so two ropes leaving a knot may
+  // come out crossed: shortest, each passes over the other. Real ropes cannot; where they
+  // meet again they press on each other and go on. Exchanging the two ropes' parts from the
+  // knot to where they meet gives exactly that, with the same total length, and puts them back
+  // in the net's order. Returns the number of knots so repaired.
+  int uncross_ropes() {
+    int repaired = 0;
+    for (int k = 0; k < net_.num_nodes(); ++k) {
+      if (layout_kept(k)) continue;
+      bool done = false;
+      for (size_t a = 0; a < incident_[k].size() && !done; ++a)
+        for (size_t b = a + 1; b < incident_[k].size() && !done; ++b)
+          done = exchange_prefixes(k, incident_[k][a], incident_[k][b]);
+      repaired += done;
+    }
+    return repaired;
+  }
+
   // The layout is read once the edges are shortest with the initial knots; a knot whose
   // ropes are already out of the net's order there cannot be judged by moves, so only the
   // knots that start in order are guarded (the final check still covers every knot).
@@ -146,6 +164,44 @@ class KnotRelaxer {
     double worst = residual(k);
     for (const HalfEdgeRef& h : incident_[k]) worst = std::max(worst, residual(net_.edges[h.edge].ends[1 - h.end]));
     return worst;
+  }
+
+  // The polyline of half-edge h read from its knot outwards, and written back.
+  Polyline outwards(const HalfEdgeRef& h) const {
+    const Polyline& line = net_.edges[h.edge].polyline;
+    return h.end == 0 ? line : reversed(line);
+  }
+  void set_outwards(const HalfEdgeRef& h, const Polyline& line) {
+    net_.edges[h.edge].polyline = h.end == 0 ? line : reversed(line);
+  }
+
+  // Exchanges the parts of ropes a and b between knot k and the first place beyond the knot
+  // where they come within a rope's thickness of each other; kept if that restores k's layout.
+  bool exchange_prefixes(int k, const HalfEdgeRef& a, const HalfEdgeRef& b) {
+    if (a.edge == b.edge) return false;
+    const Polyline pa = outwards(a), pb = outwards(b);
+    const double touch = 2 * opt_.rope_radius + 1e-3;
+    double sa = 0;
+    for (size_t i = 1; i + 1 < pa.size(); ++i) {
+      sa += (pa[i] - pa[i - 1]).norm();
+      if (sa < knot_size_) continue;
+      double sb = 0;
+      for (size_t j = 1; j + 1 < pb.size(); ++j) {
+        sb += (pb[j] - pb[j - 1]).norm();
+        if (sb < knot_size_ || (pa[i] - pb[j]).norm() > touch) continue;
+        if (segment_crosses_object(dist_, pa[i], pb[j])) continue;
+        Polyline na(pb.begin(), pb.begin() + j + 1), nb(pa.begin(), pa.begin() + i + 1);
+        na.insert(na.end(), pa.begin() + i, pa.end());
+        nb.insert(nb.end(), pb.begin() + j, pb.end());
+        set_outwards(a, na);
+        set_outwards(b, nb);
+        if (layout_kept(k)) return true;
+        set_outwards(a, pa);
+        set_outwards(b, pb);
+        return false;  // they meet, but exchanging there does not help: try another pair
+      }
+    }
+    return false;
   }
 
   // A knot's trial position: on the offset surface if it stays there, else just outside it.
@@ -275,6 +331,7 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   relax.lift_and_shorten();
   st.length_before = result.graph.total_length();
   relax.shorten_all();
+  st.uncrossed_knots = relax.uncross_ropes();
   relax.record_layout();
   relax.limit_length(st.length_before);
   const int knots = result.graph.num_nodes();
