@@ -86,6 +86,27 @@ Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, do
   return out;
 }
 
+bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyline& b, double skip, double touch) {
+  double sa = 0;
+  for (size_t i = 1; i + 1 < a.size(); ++i) {
+    sa += (a[i] - a[i - 1]).norm();
+    if (sa < skip) continue;
+    double sb = 0;
+    for (size_t j = 1; j + 1 < b.size(); ++j) {
+      sb += (b[j] - b[j - 1]).norm();
+      if (sb < skip || (a[i] - b[j]).norm() > touch) continue;
+      if (distance && segment_crosses_object(*distance, a[i], b[j])) continue;
+      Polyline na(b.begin(), b.begin() + j + 1), nb(a.begin(), a.begin() + i + 1);
+      na.insert(na.end(), a.begin() + i, a.end());
+      nb.insert(nb.end(), b.begin() + j, b.end());
+      a.swap(na);
+      b.swap(nb);
+      return true;
+    }
+  }
+  return false;
+}
+
 ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyline& line, const ShortenOptions& opt) {
   ShortenReport report;
   line = resample_rope(distance, line, opt.spacing, opt.clearance);

@@ -31,6 +31,13 @@ bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, cons
 /// Points of `line` (ends included) resampled every ~`spacing`, pushed out to `clearance`.
 Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, double spacing, double clearance);
 
+/// Two ropes leaving the same point (a[0] = b[0]) that cross: exchanges their parts from that
+/// point to the first place, beyond arc length `skip` on both, where they come within `touch`
+/// of each other (joined there by a short segment, if `distance` says it misses the object).
+/// The total length is unchanged up to that segment. False, and nothing changed, if they
+/// never meet.
+bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyline& b, double skip, double touch);
+
 /// Shortens `line` with its two end points fixed. Minimises the discrete Dirichlet energy
 /// Σ |p_{i+1} − p_i|², whose constrained minimisers are the evenly spaced shortest paths,
 /// by projected Newton steps: points in contact move in their tangent plane and are put back

@@ -175,32 +175,18 @@ class KnotRelaxer {
     net_.edges[h.edge].polyline = h.end == 0 ? line : reversed(line);
   }
 
-  // Exchanges the parts of ropes a and b between knot k and the first place beyond the knot
-  // where they come within a rope's thickness of each other; kept if that restores k's layout.
+  // Exchanges the parts of ropes a and b from knot k to where they meet again (beyond the
+  // knot's size, within a rope's thickness); kept if that restores k's layout.
   bool exchange_prefixes(int k, const HalfEdgeRef& a, const HalfEdgeRef& b) {
     if (a.edge == b.edge) return false;
     const Polyline pa = outwards(a), pb = outwards(b);
-    const double touch = 2 * opt_.rope_radius + 1e-3;
-    double sa = 0;
-    for (size_t i = 1; i + 1 < pa.size(); ++i) {
-      sa += (pa[i] - pa[i - 1]).norm();
-      if (sa < knot_size_) continue;
-      double sb = 0;
-      for (size_t j = 1; j + 1 < pb.size(); ++j) {
-        sb += (pb[j] - pb[j - 1]).norm();
-        if (sb < knot_size_ || (pa[i] - pb[j]).norm() > touch) continue;
-        if (segment_crosses_object(dist_, pa[i], pb[j])) continue;
-        Polyline na(pb.begin(), pb.begin() + j + 1), nb(pa.begin(), pa.begin() + i + 1);
-        na.insert(na.end(), pa.begin() + i, pa.end());
-        nb.insert(nb.end(), pb.begin() + j, pb.end());
-        set_outwards(a, na);
-        set_outwards(b, nb);
-        if (layout_kept(k)) return true;
-        set_outwards(a, pa);
-        set_outwards(b, pb);
-        return false;  // they meet, but exchanging there does not help: try another pair
-      }
-    }
+    Polyline na = pa, nb = pb;
+    if (!exchange_up_to_meeting(&dist_, na, nb, knot_size_, 2 * opt_.rope_radius + 1e-3)) return false;
+    set_outwards(a, na);
+    set_outwards(b, nb);
+    if (layout_kept(k)) return true;
+    set_outwards(a, pa);
+    set_outwards(b, pb);
     return false;
   }
 

@@ -1,0 +1,71 @@
+// The shortest rope between fixed ends (on a sphere: a great-circle arc at the rope's clearance)
+// and the exchange of two crossed ropes' parts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ropenet/core/frame.h"
+#include "ropenet/intake/shapes.h"
+#include "tighten/shortest_rope.h"
+
+namespace ropenet {
+namespace {
+
+TEST(ShortestRope, WrapsASphereAsAGreatCircleArcAtItsClearance) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  // From the north pole to the equator by a detour through a point 60° round the equator.
+  const double rho = 0.51;
+  Polyline line;
+  for (int i = 0; i <= 60; ++i) {
+    const double t = i / 60.0, lat = M_PI / 2 * (1 - t), lon = M_PI / 3 * std::sin(M_PI * t);
+    line.push_back(rho * Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)));
+  }
+  ShortenOptions opt;
+  opt.clearance = 0.01;
+  opt.spacing = 0.01;
+  const ShortenReport report = shorten_between_fixed_ends(distance, line, opt);
+  EXPECT_TRUE(report.converged);
+  EXPECT_FALSE(report.blocked);
+  // A quarter of the great circle of radius 0.51, within the icosphere's flattening.
+  EXPECT_NEAR(polyline_length(line), rho * M_PI / 2, 0.005);
+  for (const Vec3& p : line) EXPECT_GE(distance.query(p).signed_distance, opt.clearance - 1e-6);
+}
+
+TEST(ShortestRope, StraightWhereNothingIsInTheWay) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  Polyline line = {Vec3(1, 0, 0), Vec3(1, 0.5, 0.3), Vec3(1, 1, 0)};
+  ShortenOptions opt;
+  opt.spacing = 0.05;
+  shorten_between_fixed_ends(distance, line, opt);
+  EXPECT_NEAR(polyline_length(line), 1.0, 1e-3);
+}
+
+TEST(ShortestRope, CrossedRopesExchangeTheirPartsWhereTheyMeet) {
+  // Both leave the origin; a goes up then down, b down then up: they cross at (2, 0, 0).
+  Polyline a = {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(2, 0, 0), Vec3(3, -1, 0)};
+  Polyline b = {Vec3(0, 0, 0), Vec3(1, -1, 0), Vec3(2, 0.001, 0), Vec3(3, 1, 0)};
+  const double total = polyline_length(a) + polyline_length(b);
+  ASSERT_TRUE(exchange_up_to_meeting(nullptr, a, b, 0.5, 0.01));
+  EXPECT_EQ(a.front(), Vec3(0, 0, 0));
+  EXPECT_EQ(a.back(), Vec3(3, -1, 0));  // each keeps its far end
+  EXPECT_EQ(b.back(), Vec3(3, 1, 0));
+  EXPECT_LT(a[1].y(), 0);  // and leaves along the other's way, so the two no longer cross
+  EXPECT_GT(b[1].y(), 0);
+  EXPECT_NEAR(polyline_length(a) + polyline_length(b), total, 2 * 0.001 + 1e-12);
+}
+
+TEST(ShortestRope, RopesThatNeverMeetAgainAreLeftAlone) {
+  Polyline a = {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(2, 2, 0)};
+  Polyline b = {Vec3(0, 0, 0), Vec3(1, -1, 0), Vec3(2, -2, 0)};
+  const Polyline a0 = a, b0 = b;
+  EXPECT_FALSE(exchange_up_to_meeting(nullptr, a, b, 0.5, 0.01));
+  EXPECT_EQ(a, a0);
+  EXPECT_EQ(b, b0);
+}
+
+}  // namespace
+}  // namespace ropenet
