@@ -255,6 +255,13 @@ void check_balance(Context& c) {
     const double d = std::sqrt(cl.squared_distance);
     knot.normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
     knot.in_contact = d <= contact;
+    for (const HalfEdgeRef& h : c.incident[n]) {  // the knot's body, as the tightening reads it
+      const RopeEdge& e = c.graph.edges[h.edge];
+      const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);
+      const TriangleTree::Closest at = c.tree->closest_point(p);
+      const double dp = std::sqrt(at.squared_distance);
+      if (dp <= contact) knot.body_normals.push_back(dp > 1e-12 ? Vec3((p - at.point) / dp) : face_normal(c.surface, at.face));
+    }
     const double residual = tied_balance(knot, mu, c.result.tension_ratio).residual;
     if (residual > worst) {
       worst = residual;

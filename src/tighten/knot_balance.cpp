@@ -13,10 +13,31 @@ Vec3 net_force(const KnotForces& k, const std::vector<double>& t) {
   return without_touching_push(f, k.touching);
 }
 
+// The directions the surface may push the knot along: its normal, the normals under its body,
+// and their pairwise and overall means (the cone they span, sampled).
+std::vector<Vec3> push_directions(const KnotForces& k) {
+  std::vector<Vec3> n = {k.normal};
+  for (const Vec3& b : k.body_normals)
+    if (b.dot(k.normal) < 1 - 1e-6) n.push_back(b);
+  const size_t base = n.size();
+  Vec3 all = Vec3::Zero();
+  for (size_t i = 0; i < base; ++i) {
+    all += n[i];
+    for (size_t j = i + 1; j < base; ++j)
+      if ((n[i] + n[j]).norm() > 1e-9) n.push_back((n[i] + n[j]).normalized());
+  }
+  if (base > 2 && all.norm() > 1e-9) n.push_back(all.normalized());
+  return n;
+}
+
 // In units of the largest tension, so that scaling every tension down does not count.
-double residual_of(const KnotForces& k, const std::vector<double>& t, double friction) {
+double residual_of(const KnotForces& k, const std::vector<Vec3>& pushes, const std::vector<double>& t,
+                   double friction) {
   const double largest = *std::max_element(t.begin(), t.end());
-  return balance_residual(net_force(k, t), k.normal, k.in_contact, friction) / std::max(largest, 1e-12);
+  const Vec3 f = net_force(k, t);
+  double best = 1e300;
+  for (const Vec3& n : pushes) best = std::min(best, balance_residual(f, n, k.in_contact, friction));
+  return best / std::max(largest, 1e-12);
 }
 
 }  // namespace
@@ -38,7 +59,8 @@ Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
 TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
   TiedBalance best;
   best.tensions.assign(k.directions.size(), 1.0);
-  double current = residual_of(k, best.tensions, friction);
+  const std::vector<Vec3> pushes = push_directions(k);
+  double current = residual_of(k, pushes, best.tensions, friction);
   // The residual is convex in each tension: a ternary search per coordinate, a few cycles.
   for (int cycle = 0; cycle < 8 && current > 1e-12 && ratio < 1; ++cycle) {
     for (size_t i = 0; i < best.tensions.size(); ++i) {
@@ -47,13 +69,13 @@ TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
       for (int it = 0; it < 40; ++it) {
         const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
         t[i] = a;
-        const double ra = residual_of(k, t, friction);
+        const double ra = residual_of(k, pushes, t, friction);
         t[i] = b;
-        const double rb = residual_of(k, t, friction);
+        const double rb = residual_of(k, pushes, t, friction);
         (ra <= rb ? hi : lo) = ra <= rb ? b : a;
       }
       t[i] = 0.5 * (lo + hi);
-      const double r = residual_of(k, t, friction);
+      const double r = residual_of(k, pushes, t, friction);
       if (r < current) {
         current = r;
         best.tensions = t;
@@ -62,6 +84,15 @@ TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
   }
   best.residual = current;
   best.force = net_force(k, best.tensions);
+  best.push = k.normal;
+  double least = 1e300;
+  for (const Vec3& n : pushes) {
+    const double r = balance_residual(best.force, n, k.in_contact, friction);
+    if (r < least - 1e-15) {
+      least = r;
+      best.push = n;
+    }
+  }
   return best;
 }
 

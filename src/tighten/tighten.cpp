@@ -89,8 +89,8 @@ class KnotRelaxer {
   bool move_knot(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
-    const Vec3 normal = outward_at(q, knot);
-    const Vec3 pull = tied_balance(forces(k), opt_.friction, opt_.tension_ratio).force;
+    const TiedBalance tied = tied_balance(forces(k), opt_.friction, opt_.tension_ratio);
+    const Vec3 pull = tied.force, normal = tied.push;
     const bool stays_on = q.signed_distance <= contact_ && pull.dot(normal) < 0;
     Vec3 drive = pull;
     if (stays_on) {
@@ -304,6 +304,13 @@ KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& i
   const SurfaceDistance::Query q = distance.query(graph.nodes[knot]);
   k.in_contact = q.signed_distance <= contact;
   k.normal = outward_at(q, graph.nodes[knot]);
+  // The knot's body rests where its ropes touch the surface within half its size.
+  for (const HalfEdgeRef& h : incident) {
+    const RopeEdge& e = graph.edges[h.edge];
+    const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);
+    const SurfaceDistance::Query at = distance.query(p);
+    if (at.signed_distance <= contact) k.body_normals.push_back(outward_at(at, p));
+  }
   return k;
 }
 

@@ -99,7 +99,7 @@ TEST(Tighten, PipelineWritesOnlyBalancedNets) {
 
 // The objects whose nets balance today (docs/benchmarks.md lists the others and why not).
 TEST(Tighten, BalancedNetsPassValidate) {
-  const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell",
+  const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
                                            testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
                                            testing::mesh_path("torus.obj")};
   for (const std::string& input : inputs) {

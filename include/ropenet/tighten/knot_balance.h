@@ -15,6 +15,9 @@ struct KnotForces {
   std::vector<Vec3> directions;  ///< unit directions of the knot's ropes, read over its size
   std::vector<Vec3> touching;    ///< directions towards knots it touches (they push back)
   Vec3 normal = Vec3::UnitZ();   ///< outward normal of the surface at the knot
+  /// Normals of the surface where the knot's body rests beyond its centre (where its ropes
+  /// touch within its size): at an edge or a corner the surface pushes along any mix of them.
+  std::vector<Vec3> body_normals;
   bool in_contact = false;       ///< the knot rests on the surface
 };
 
@@ -22,6 +25,7 @@ struct TiedBalance {
   double residual = 0;           ///< of the best tensions, in units of the largest tension
   std::vector<double> tensions;  ///< the best tensions, in [ratio, 1]
   Vec3 force = Vec3::Zero();     ///< Σ tᵢ uᵢ less the touching knots' push
+  Vec3 push = Vec3::UnitZ();     ///< the direction the surface pushes along at the best
 };
 
 /// Residual of a force f on a point: off the surface |f|; on it the surface takes a push f_n
