@@ -222,12 +222,17 @@ class KnotRelaxer {
     const Vec3 shift0 = net_.nodes[net_.edges[e].ends[0]] - old.front();
     const Vec3 shift1 = net_.nodes[net_.edges[e].ends[1]] - old.back();
     const double length = std::max(polyline_length(old), 1e-12);
+    // Each end drags the rope near it, over a stretch of a few times its move: far parts stay
+    // (the shortener straightens what is left), so a long rope round the object is not swung
+    // through it, and a loop from a knot back to it keeps its far side.
+    const double reach0 = std::min(0.5 * length, std::max(20 * shift0.norm(), 5 * shorten_.spacing));
+    const double reach1 = std::min(0.5 * length, std::max(20 * shift1.norm(), 5 * shorten_.spacing));
     Polyline line = old;
     double s = 0;
     for (size_t i = 1; i + 1 < line.size(); ++i) {
       s += (old[i] - old[i - 1]).norm();
-      const double t = s / length;
-      line[i] = dist_.push_out(old[i] + (1 - t) * shift0 + t * shift1, opt_.rope_radius);
+      const double w0 = std::max(0.0, 1 - s / reach0), w1 = std::max(0.0, 1 - (length - s) / reach1);
+      line[i] = dist_.push_out(old[i] + w0 * shift0 + w1 * shift1, opt_.rope_radius);
       if (segment_crosses_object(dist_, old[i], line[i])) return false;
     }
     net_.edges[e].polyline = std::move(line);

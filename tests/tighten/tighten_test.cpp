@@ -97,6 +97,74 @@ TEST(Tighten, PipelineWritesOnlyBalancedNets) {
   EXPECT_LE(r.tightening->max_residual, 0.02);
 }
 
+// An hourglass: a surface of revolution about z, radius 0.2 + 0.6 (z − 0.5)² for z in [0, 1]
+// (narrowest, 0.2, at z = 0.5), closed by flat discs.
+double hourglass_radius(double z) { return 0.2 + 0.6 * (z - 0.5) * (z - 0.5); }
+
+TriMesh hourglass(int around = 160, int along = 160) {
+  TriMesh m;
+  m.V.resize(around * (along + 1) + 2, 3);
+  for (int j = 0; j <= along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double z = double(j) / along, a = 2 * M_PI * i / around;
+      m.V.row(j * around + i) << hourglass_radius(z) * std::cos(a), hourglass_radius(z) * std::sin(a), z;
+    }
+  const int bottom = around * (along + 1), top = bottom + 1;
+  m.V.row(bottom) << 0, 0, 0;
+  m.V.row(top) << 0, 0, 1;
+  std::vector<std::array<int, 3>> faces;
+  for (int j = 0; j < along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const int a = j * around + i, b = j * around + (i + 1) % around;
+      faces.push_back({a, b, b + around});
+      faces.push_back({a, b + around, a + around});
+    }
+  for (int i = 0; i < around; ++i) {
+    faces.push_back({bottom, (i + 1) % around, i});
+    faces.push_back({top, along * around + i, along * around + (i + 1) % around});
+  }
+  m.F.resize(static_cast<int>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) m.F.row(f) << faces[f][0], faces[f][1], faces[f][2];
+  return m;
+}
+
+TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
+  // One knot on the side, at z = 0.65: a loop round the neck through it (edge 0) and a loop
+  // over the ends through it (edge 1), crossing there. The neck loop can only get shorter by
+  // carrying the knot down to the waist, and must stay round it.
+  const TriMesh mesh = hourglass();
+  const double z0 = 0.65, lift = 0.006;
+  RopeGraph net;
+  net.nodes = {Vec3(hourglass_radius(z0) + lift, 0, z0)};
+  Polyline neck, over = {net.nodes[0]};
+  for (int i = 0; i <= 200; ++i) {
+    const double a = 2 * M_PI * i / 200, r = hourglass_radius(z0) + lift;
+    neck.push_back(Vec3(r * std::cos(a), r * std::sin(a), z0));
+  }
+  // Up the +x side, across the top, down the −x side, across the bottom, up to the knot.
+  for (double z = z0 + 0.01; z < 1; z += 0.01) over.push_back(Vec3(hourglass_radius(z) + lift, 0, z));
+  for (double x = 0.35; x > -0.35; x -= 0.02) over.push_back(Vec3(x, 0, 1 + lift));
+  for (double z = 1; z > 0; z -= 0.01) over.push_back(Vec3(-hourglass_radius(z) - lift, 0, z));
+  for (double x = -0.35; x < 0.35; x += 0.02) over.push_back(Vec3(x, 0, -lift));
+  for (double z = 0.01; z < z0 - 0.005; z += 0.01) over.push_back(Vec3(hourglass_radius(z) + lift, 0, z));
+  over.push_back(net.nodes[0]);
+  net.edges.push_back({{0, 0}, neck, EdgeKind::kKeyLoop});
+  net.edges.push_back({{0, 0}, over, EdgeKind::kKeyLoop});
+  // Seen from +x (y to the right, z up): neck leaves along +y, over along +z, then −y, −z.
+  net.rotation = {{HalfEdgeRef{0, 0}, HalfEdgeRef{1, 0}, HalfEdgeRef{0, 1}, HalfEdgeRef{1, 1}}};
+  TightenOptions opt;
+  opt.friction = 0;
+  opt.tension_ratio = 1;  // one tension: the paper's balance, which holds here
+  const TightenResult t = tighten_net(mesh, net, opt);
+  EXPECT_TRUE(t.stats.converged) << t.stats.max_residual << " after " << t.stats.rounds << " rounds, "
+                                 << t.stats.knot_moves << " moves, " << t.stats.rejected_moves << " refused";
+  EXPECT_TRUE(t.stats.layout_kept);
+  EXPECT_NEAR(t.graph.nodes[0].z(), 0.5, 0.02);
+  // Round the waist: the circle of radius 0.2 + r.
+  EXPECT_NEAR(polyline_length(t.graph.edges[0].polyline), 2 * M_PI * (0.2 + opt.rope_radius), 0.02);
+  expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
+}
+
 // The objects whose nets balance today (docs/benchmarks.md lists the others and why not).
 TEST(Tighten, BalancedNetsPassValidate) {
   const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
