@@ -3,14 +3,7 @@
 # times. `bench/curves.sh [MESH...]` (default: every shared model and built-in shape).
 set -eu
 cd "$(dirname "$0")/.."
-bin=./build/ropenet
-[ -x "$bin" ] || { echo "build first (make build)"; exit 1; }
-if [ $# -eq 0 ]; then
-  set -- ../shared/meshes/*.obj ../shared/meshes/*.off
-  for s in $("$bin" shapes | awk '{print $1}'); do set -- "$@" "shape:$s"; done
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. bench/common.sh
 printf '%-24s %6s %8s %7s %6s %8s %8s\n' model loops singular traced kept field_s curves_s
 for mesh in "$@"; do
   "$bin" run "$mesh" --stop-after curves -q -o "$tmp/out" >/dev/null

@@ -3,14 +3,7 @@
 # (default: every model in ../shared/meshes and every built-in shape).
 set -eu
 cd "$(dirname "$0")/.."
-bin=./build/ropenet
-[ -x "$bin" ] || { echo "build first (make build)"; exit 1; }
-if [ $# -eq 0 ]; then
-  set -- ../shared/meshes/*.obj ../shared/meshes/*.off
-  for s in $("$bin" shapes | awk '{print $1}'); do set -- "$@" "shape:$s"; done
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. bench/common.sh
 printf '%-24s %8s %5s %9s %5s %8s\n' model segments sdf fallback total loops_s
 for mesh in "$@"; do
   "$bin" run "$mesh" --stop-after loops -q -o "$tmp/out" >/dev/null

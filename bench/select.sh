@@ -4,14 +4,7 @@
 # built-in shape).
 set -eu
 cd "$(dirname "$0")/.."
-bin=./build/ropenet
-[ -x "$bin" ] || { echo "build first (make build)"; exit 1; }
-if [ $# -eq 0 ]; then
-  set -- ../shared/meshes/*.obj ../shared/meshes/*.off
-  for s in $("$bin" shapes | awk '{print $1}'); do set -- "$@" "shape:$s"; done
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. bench/common.sh
 printf '| model | knots | edges | length | curves | vars | rows | solves | solve s | select s | relaxations |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n'
 for mesh in "$@"; do
   if ! "$bin" run "$mesh" --stop-after select -q -o "$tmp/out" 2>"$tmp/err"; then

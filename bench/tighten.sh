@@ -6,14 +6,7 @@
 # and built-in shape). Runs --stop-after tighten.
 set -eu
 cd "$(dirname "$0")/.."
-bin=./build/ropenet
-[ -x "$bin" ] || { echo "build first (make build)"; exit 1; }
-if [ $# -eq 0 ]; then
-  set -- ../shared/meshes/*.obj ../shared/meshes/*.off
-  for s in $("$bin" shapes | awk '{print $1}'); do set -- "$@" "shape:$s"; done
-fi
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+. bench/common.sh
 printf '| model | before | after | rounds | max residual | one-tension residual | min evenness | tightness | max penetration | tighten s | result |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n'
 for mesh in "$@"; do
   name=$(basename "$mesh")

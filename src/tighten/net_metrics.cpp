@@ -56,10 +56,7 @@ std::optional<double> edge_tightness(const SurfaceDistance& distance, const Poly
   const Polyline second = reversed(sub_polyline(edge, length / 2, length));
   double best = -1e300;
   for (const double sign : {1.0, -1.0}) {
-    const Vec3 aside = p + sign * opt.step * side;
-    const SurfaceDistance::Query near = distance.query(aside);
-    const Vec3 out = near.signed_distance > 1e-9 ? Vec3((aside - near.closest).normalized()) : near.normal;
-    const Vec3 q = distance.push_out(near.closest + opt.clearance * out, opt.clearance);
+    const Vec3 q = onto_offset(distance, p + sign * opt.step * side, opt.clearance);
     const double perturbed = shortest_to(distance, first, q, shorten) + shortest_to(distance, second, q, shorten);
     best = std::max(best, (perturbed - length) / (q - p).norm());
   }

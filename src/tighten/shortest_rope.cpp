@@ -15,21 +15,6 @@ struct Contact {
   Vec3 normal = Vec3::UnitZ();
 };
 
-Vec3 outward_from(const SurfaceDistance::Query& q, const Vec3& p) {
-  const Vec3 d = p - q.closest;
-  // Outside, the direction from the nearest point is the offset surface's exact normal (it is
-  // rounded about edges and corners); on or inside the surface only the pseudo-normal is.
-  return q.signed_distance > 1e-9 && d.norm() > 0 ? Vec3(d.normalized()) : q.normal;
-}
-
-// p put on the offset surface at `clearance`, along the normal of its nearest surface point.
-Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearance) {
-  const SurfaceDistance::Query q = distance.query(p);
-  const Vec3 on = q.closest + clearance * outward_from(q, p);
-  // In a concave corner one projection may land short of the clearance; push_out repeats.
-  return distance.push_out(on, clearance);
-}
-
 double dirichlet_energy(const Polyline& line) {
   double e = 0;
   for (size_t i = 1; i < line.size(); ++i) e += (line[i] - line[i - 1]).squaredNorm();
@@ -54,6 +39,20 @@ std::vector<Vec3> solve_block_tridiagonal(const std::vector<Eigen::Matrix3d>& di
 }
 
 }  // namespace
+
+Vec3 offset_normal(const SurfaceDistance::Query& q, const Vec3& p) {
+  const Vec3 d = p - q.closest;
+  // Outside, the direction from the nearest point is the offset surface's exact normal (it is
+  // rounded about edges and corners); on or inside the surface only the pseudo-normal is.
+  return q.signed_distance > 1e-9 && d.norm() > 0 ? Vec3(d.normalized()) : q.normal;
+}
+
+Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearance) {
+  const SurfaceDistance::Query q = distance.query(p);
+  const Vec3 on = q.closest + clearance * offset_normal(q, p);
+  // In a concave corner one projection may land short of the clearance; push_out repeats.
+  return distance.push_out(on, clearance);
+}
 
 bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b) {
   const double length = (b - a).norm();
@@ -126,7 +125,7 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
       const Vec3& p = line[i + 1];
       const Vec3 laplacian = line[i] + line[i + 2] - 2 * p;
       const SurfaceDistance::Query q = distance.query(p);
-      contact[i].normal = outward_from(q, p);
+      contact[i].normal = offset_normal(q, p);
       // In contact when on the offset surface and pulled into it (the surface can only push).
       contact[i].active = q.signed_distance <= opt.clearance + band && laplacian.dot(contact[i].normal) < 0;
       diag[i] = 2 * Eigen::Matrix3d::Identity();

@@ -24,6 +24,12 @@ struct ShortenReport {
   bool blocked = false;  ///< a step would have crossed the object at every trial size
 };
 
+/// Outward unit normal of the offset surface at p, from p's nearest surface point `q`.
+Vec3 offset_normal(const SurfaceDistance::Query& q, const Vec3& p);
+
+/// p put on the offset surface at `clearance`, along the normal of its nearest surface point.
+Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearance);
+
 /// Whether segment [a, b] meets the object (exact ray query, skipped when the ends' clearances
 /// add up to more than the segment's length: the distance is 1-Lipschitz).
 bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b);

@@ -11,12 +11,6 @@
 namespace ropenet {
 namespace {
 
-// Outward unit normal of the offset surface at p (from its nearest surface point).
-Vec3 outward_at(const SurfaceDistance::Query& q, const Vec3& p) {
-  const Vec3 d = p - q.closest;
-  return q.signed_distance > 1e-9 && d.norm() > 0 ? Vec3(d.normalized()) : q.normal;
-}
-
 // Moves the knots of `net` one at a time (Gauss–Seidel, fixed order: deterministic) and keeps
 // each edge the shortest rope between its knots.
 class KnotRelaxer {
@@ -123,7 +117,8 @@ class KnotRelaxer {
         if (segment_crosses_object(dist_, knot, moved)) continue;
         net_.nodes[k] = moved;
         bool ok = true;
-        for (size_t i = 0; i < edges.size() && ok; ++i) ok = drag_edge(edges[i], saved[i]) && shorten(edges[i]);
+        for (size_t i = 0; i < edges.size() && ok; ++i)
+          if ((ok = drag_edge(edges[i], saved[i]))) shorten(edges[i]);
         // Knots may come to touch but not pass into each other.
         for (size_t i = 0; i < edges.size() && ok; ++i) {
           const double l = polyline_length(net_.edges[edges[i]].polyline);
@@ -154,7 +149,7 @@ class KnotRelaxer {
   bool layout_kept(int k) const {
     if (net_.rotation.size() != net_.nodes.size()) return true;
     const SurfaceDistance::Query q = dist_.query(net_.nodes[k]);
-    return geometry_allows_rotation(net_, k, outward_at(q, net_.nodes[k]), opt_.layout_reach, net_.rotation[k],
+    return geometry_allows_rotation(net_, k, offset_normal(q, net_.nodes[k]), opt_.layout_reach, net_.rotation[k],
                                     kBundleAngle);
   }
 
@@ -192,9 +187,7 @@ class KnotRelaxer {
 
   // A knot's trial position: on the offset surface if it stays there, else just outside it.
   Vec3 place_knot(const Vec3& p, bool on_surface) const {
-    if (!on_surface) return dist_.push_out(p, opt_.rope_radius);
-    const SurfaceDistance::Query q = dist_.query(p);
-    return dist_.push_out(q.closest + opt_.rope_radius * outward_at(q, p), opt_.rope_radius);
+    return on_surface ? onto_offset(dist_, p, opt_.rope_radius) : dist_.push_out(p, opt_.rope_radius);
   }
 
   std::vector<int> incident_edges(int k) const {
@@ -243,11 +236,10 @@ class KnotRelaxer {
     return true;
   }
 
-  bool shorten(int e) {
+  void shorten(int e) {
     attach_ends(e);
     const ShortenReport r = shorten_between_fixed_ends(dist_, net_.edges[e].polyline, shorten_);
     if (r.blocked) ++blocked_;
-    return true;
   }
 
   // The layout at k and at the far knots of its edges (their edges changed too).
@@ -308,13 +300,13 @@ KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& i
   }
   const SurfaceDistance::Query q = distance.query(graph.nodes[knot]);
   k.in_contact = q.signed_distance <= contact;
-  k.normal = outward_at(q, graph.nodes[knot]);
+  k.normal = offset_normal(q, graph.nodes[knot]);
   // The knot's body rests where its ropes touch the surface within half its size.
   for (const HalfEdgeRef& h : incident) {
     const RopeEdge& e = graph.edges[h.edge];
     const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);
     const SurfaceDistance::Query at = distance.query(p);
-    if (at.signed_distance <= contact) k.body_normals.push_back(outward_at(at, p));
+    if (at.signed_distance <= contact) k.body_normals.push_back(offset_normal(at, p));
   }
   return k;
 }
