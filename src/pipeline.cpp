@@ -89,6 +89,12 @@ void plan_hoist_stage(RunResult& result, const RunOptions& options, Progress* pr
                    " solved, " + std::to_string(st.feasible_pairs) + " hold, " + std::to_string(st.safe_pairs) +
                    " under the limit; lift height " + std::to_string(st.lift_height).substr(0, 4) +
                    ", max stress " + std::to_string(st.max_stress_ratio).substr(0, 5) + " of the limit");
+  if (progress) {
+    progress->fact("candidate_pairs", st.candidate_pairs);
+    progress->fact("feasible_pairs", st.feasible_pairs);
+    if (st.feasible_pairs > 0) progress->fact("max_stress_ratio", st.max_stress_ratio);
+    progress->fact("hoist_valid", h.plan.valid ? "yes" : "no");
+  }
   result.hoist = h.plan;
   result.hoist_stats = st;
   if (h.plan.valid) result.metrics.stress_sum = st.stress_sum;
@@ -155,14 +161,22 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
   for (Stage stage : kAllStages) {
     switch (stage) {
       case Stage::kIntake:
-        run_stage(stage, result, progress,
-                  [&] { result.intake = compute_intake(input, intake_options(options), progress); });
+        run_stage(stage, result, progress, [&] {
+          result.intake = compute_intake(input, intake_options(options), progress);
+          if (progress) {
+            progress->fact("faces_in", result.intake.input_faces);
+            progress->fact("repair", result.intake.repair);
+            progress->fact("meters_per_unit_frame", result.intake.meters_per_unit / result.intake.frame.scale);
+          }
+        });
         break;
       case Stage::kLoops:
         run_stage(stage, result, progress, [&] {
           result.loops = compute_key_loops(result.intake.surface, loops_options(options));
-          for (const std::string& note : result.loops->notes)
-            if (progress) progress->note(note);
+          if (progress) {
+            for (const std::string& note : result.loops->notes) progress->note(note);
+            progress->fact("key_loops", result.loops->loops.size());
+          }
         });
         break;
       case Stage::kField:
@@ -196,6 +210,8 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
                            std::to_string(sel.stats.selected) + " of " + std::to_string(sel.stats.candidates) +
                            " curves (" + std::to_string(sel.stats.rounds) + " solves)");
             for (const std::string& r : sel.stats.relaxations) progress->note("relaxed: " + r);
+            progress->fact("knots", sel.graph.num_nodes());
+            progress->fact("rope_length_unit", sel.graph.total_length());
           }
           result.net = std::move(sel.graph);
           result.selection = sel.stats;
@@ -212,6 +228,10 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
                            std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
                            std::to_string(t.stats.max_residual).substr(0, 6) + ", " +
                            std::to_string(t.stats.rounds) + " rounds of knot moves");
+          if (progress) {
+            progress->fact("rope_length_unit", t.stats.length_after);
+            progress->fact("max_knot_residual", t.stats.max_residual);
+          }
           // A tightened net must keep its layout and balance its knots (DESIGN §6); the
           // relaxation does not reach that on every net yet (docs/design-notes.md), and then
           // the run stops rather than write a net that breaks the invariants.
@@ -227,6 +247,10 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
           result.metrics.max_knot_residual = t.stats.max_residual;
           result.metrics.max_penetration_unit = t.stats.max_penetration;
           if (t.stats.tightness_edges > 0) result.metrics.tightness = t.stats.tightness_max;
+          if (progress) {
+            progress->fact("max_penetration_unit", t.stats.max_penetration);
+            if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+          }
         });
         break;
       case Stage::kHoist:

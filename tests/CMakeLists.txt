@@ -18,6 +18,6 @@ function(ropenet_test_folder name)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(folder core intake loops field trace network tighten hoist assembly report cli pipeline)
+foreach(folder core intake loops field trace network tighten hoist assembly report cli batch pipeline)
   ropenet_test_folder(${folder})
 endforeach()

@@ -5,8 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
+#include <thread>
 #include <sstream>
 
+#include "ropenet/batch/batch.h"
 #include "ropenet/core/errors.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/pipeline.h"
@@ -38,6 +41,14 @@ class ConsoleProgress : public Progress {
     if (quiet_) return;
     if (json_) std::fprintf(stderr, "{\"event\":\"note\",\"text\":%s}\n", quoted(text).c_str());
     else std::fprintf(stderr, "[ropenet]   %s\n", text.c_str());
+  }
+  // Facts go to the JSON log only (ropenet batch reads them); the text log has the notes.
+  void fact(const std::string& key, double value) override {
+    if (json_ && !quiet_) std::fprintf(stderr, "{\"event\":\"fact\",\"key\":%s,\"value\":%.17g}\n", quoted(key).c_str(), value);
+  }
+  void fact(const std::string& key, const std::string& value) override {
+    if (json_ && !quiet_)
+      std::fprintf(stderr, "{\"event\":\"fact\",\"key\":%s,\"value\":%s}\n", quoted(key).c_str(), quoted(value).c_str());
   }
 
  private:
@@ -145,6 +156,47 @@ int do_validate(const std::string& dir) {
   return report.ok() ? 0 : static_cast<int>(ExitCode::kInvalid);
 }
 
+// The options given to `ropenet batch` that every `ropenet run` of it receives.
+std::vector<std::string> forwarded_run_options(const CLI::App* batch) {
+  static const std::set<std::string> batch_own = {"out", "jobs", "timeout-s", "quiet", "json-log", "help"};
+  std::vector<std::string> args;
+  for (const CLI::Option* opt : batch->get_options()) {
+    if (opt->count() == 0 || opt->get_lnames().empty()) continue;
+    const std::string name = opt->get_lnames().front();
+    if (batch_own.count(name)) continue;
+    if (opt->get_type_size() == 0) {
+      args.push_back("--" + name);
+      continue;
+    }
+    for (const std::string& value : opt->results()) {
+      args.push_back("--" + name);
+      args.push_back(value);
+    }
+  }
+  return args;
+}
+
+int do_batch(BatchOptions opt, const RunArgs& a, const CLI::App* cmd) {
+  finish_options(a, cmd);  // the same checks as a run, once, before any model starts
+  opt.out = a.out;
+  opt.quiet = a.quiet;
+  opt.program = fs::read_symlink("/proc/self/exe").string();
+  opt.run_args = forwarded_run_options(cmd);
+  if (!cmd->count("--threads")) {
+    // The cores shared out among the models that run at once.
+    const int cores = std::max(1u, std::thread::hardware_concurrency());
+    opt.run_args.push_back("--threads");
+    opt.run_args.push_back(std::to_string(std::max(1, cores / std::max(1, opt.jobs))));
+  }
+  const std::vector<ModelRecord> records = run_batch(opt);
+  int valid = 0;
+  for (const ModelRecord& r : records) valid += r.valid;
+  if (!a.quiet)
+    std::fprintf(stderr, "[batch] %d of %zu models valid; summary in %s/summary.md\n", valid, records.size(),
+                 opt.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -167,10 +219,14 @@ int main(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "re-check every invariant of a result folder");
   validate->add_option("dir", validate_dir, "result folder")->required();
 
-  std::vector<std::string> batch_paths;
+  BatchOptions batch_opts;
+  RunArgs batch_args;
   CLI::App* batch = app.add_subcommand("batch", "many models, one summary table");
-  batch->add_option("paths", batch_paths, "mesh files or folders")->required();
-  batch->add_option("-o,--out", run_args.out, "output folder");
+  batch->add_option("paths", batch_opts.paths, "mesh files, folders of them, shape:NAME")->required();
+  add_run_options(batch, batch_args);  // -o is the batch's folder; the other options go to every run
+  batch->add_option("-j,--jobs", batch_opts.jobs, "models run at once")->capture_default_str();
+  batch->add_option("--timeout-s", batch_opts.timeout_s, "a model still running after this is stopped")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -187,7 +243,7 @@ int main(int argc, char** argv) {
     }
     if (app.got_subcommand("shapes")) return do_shapes();
     if (validate->parsed()) return do_validate(validate_dir);
-    if (batch->parsed()) throw NoNetError("ropenet batch is not implemented yet");
+    if (batch->parsed()) return do_batch(batch_opts, batch_args, batch);
   } catch (const Error& e) {
     std::fprintf(stderr, "ropenet: error: %s\n", e.what());
     return static_cast<int>(e.code());

@@ -8,17 +8,12 @@
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
+using ropenet::testing::count_lines;
 using ropenet::testing::mesh_path;
 using ropenet::testing::run_cli;
 using ropenet::testing::scratch_dir;
 
 namespace {
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
 
 TEST(Cli, ShapesListsTheBuiltInObjects) {
   const auto r = run_cli("shapes");

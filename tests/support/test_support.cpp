@@ -39,6 +39,12 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+int count_lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
 CliRun run_cli(const std::string& args) {
   const std::string dir = scratch_dir("cli-capture");
   const std::string out = dir + "/out.txt", err = dir + "/err.txt";

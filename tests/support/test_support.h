@@ -13,6 +13,8 @@ std::string scratch_dir(const std::string& label);
 /// Writes `bytes` to `path` (binary).
 void write_file(const std::string& path, const std::string& bytes);
 std::string read_file(const std::string& path);
+/// Number of newline characters in `s`.
+int count_lines(const std::string& s);
 
 /// Result of running build/ropenet.
 struct CliRun {

@@ -16,6 +16,7 @@ enum class ExitCode : int {
   kNoNet = 4,         ///< no valid net could be built (or a stage is not implemented yet)
   kNoSafeHoist = 5,   ///< a net was written but no hoisting plan keeps every edge under its limit
   kInternal = 70,     ///< a bug: an unexpected exception
+  kInterrupted = 130, ///< `ropenet batch` stopped by SIGINT or SIGTERM (finished models are kept)
 };
 
 /// Base of every error ropenet raises on purpose.
@@ -74,6 +75,12 @@ class NotImplementedError : public NoNetError {
 class OutputError : public Error {
  public:
   explicit OutputError(const std::string& message) : Error(ExitCode::kUsage, message) {}
+};
+
+/// A batch stopped by a signal; what finished is kept, and the next run resumes from there.
+class InterruptedError : public Error {
+ public:
+  explicit InterruptedError(const std::string& message) : Error(ExitCode::kInterrupted, message) {}
 };
 
 }  // namespace ropenet

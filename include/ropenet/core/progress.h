@@ -16,6 +16,10 @@ class Progress {
   virtual void fraction(double /*done*/) {}
   /// A line for the log (warnings, decisions such as "input wrapped").
   virtual void note(const std::string& /*text*/) {}
+  /// A measured figure of the run so far ("knots", "rope_length_unit", …), so that a batch
+  /// summary has them even for a run that stops before writing its result.
+  virtual void fact(const std::string& /*key*/, double /*value*/) {}
+  virtual void fact(const std::string& /*key*/, const std::string& /*value*/) {}
 };
 
 }  // namespace ropenet
