@@ -7,6 +7,7 @@
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/pipeline.h"
+#include "tighten/shortest_rope.h"
 
 using namespace ropenet;
 
@@ -55,10 +56,20 @@ int main(int argc, char** argv) {
     const KnotForces kf = knot_forces(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, t.stats.knot_size, t.stats.min_edge_length);
     const double res = tied_balance(kf, to.friction, to.tension_ratio).residual;
     const auto q = dist.query(t.graph.nodes[k]);
-    const bool kept = geometry_allows_rotation(t.graph, k, q.normal, 0.01, r.net->rotation[k], kBundleAngle);
+    // The stage's own rule: touching knots are judged as one bunch.
+    const double touch = kTouchBand * t.stats.min_edge_length;
+    const auto normal_at = [&dist](const Vec3& p) { return offset_normal(dist.query(p), p); };
+    const bool kept = layout_allowed(t.graph, k, touch, normal_at, to.layout_reach, kBundleAngle);
+    const std::vector<int> bunch = knot_bunch(t.graph, k, touch);
     const Vec3 moved = t.graph.nodes[k] - r.net->nodes[k];
     std::printf("knot %3d res %.3f d %.4f moved %.4f layout %d  edges:", k, res, q.signed_distance, moved.norm(), kept);
     for (const auto& h : inc[k]) std::printf(" %d(%.3f)", h.edge, polyline_length(t.graph.edges[h.edge].polyline));
+    if (bunch.size() > 1) {
+      std::printf("  bunch:");
+      for (int b : bunch) std::printf(" k%d", b);
+      std::printf(" merged:");
+      for (const HalfEdgeRef& h : bunch_rotation(t.graph, bunch, touch)) std::printf(" e%d.%d", h.edge, h.end);
+    }
     if (!kept) {
       const Vec3 n = kf.normal, x = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized(), y = n.cross(x);
       std::printf("    file order:");

@@ -118,7 +118,9 @@ void check_rotation(Context& c) {
     return;
   }
   std::vector<int> wrong_set, wrong_order, ambiguous;
-  int bundled = 0;
+  int bundled = 0, bunched_knots = 0;
+  const double touch = c.result.min_edge_length_unit * kTouchBand;  // 0 if not tightened
+  const auto normal_at = [&c](const Vec3& p) { return outward_normal(*c.tree, p, c.opt.on_surface_unit); };
   for (int n = 0; n < g.num_nodes(); ++n) {
     std::vector<HalfEdgeRef> listed(g.rotation[n].begin(), g.rotation[n].end());
     auto key = [](HalfEdgeRef h) { return std::make_pair(h.edge, h.end); };
@@ -129,6 +131,14 @@ void check_rotation(Context& c) {
     if (sorted(listed) != sorted(c.incident[n])) {
       wrong_set.push_back(n);
       continue;
+    }
+    // Knots that touch (an edge between them no longer than the tightening's kTouchBand ×
+    // min edge length) are judged as one bunch, as the tightening judges them: the direction
+    // of a rope shorter than the knots is read inside them and means nothing.
+    if (knot_bunch(g, n, touch).size() > 1) {
+      if (layout_allowed(g, n, touch, normal_at, c.opt.tangent_reach_unit, kBundleAngle)) ++bunched_knots;
+      else wrong_order.push_back(n);
+      continue;  // no geometric rotation of its own: turns are judged by the file's
     }
     const Vec3 normal = outward_normal(*c.tree, g.nodes[n], c.opt.on_surface_unit);
     c.geometric_rotation[n] = rotation_from_geometry(g, n, normal, c.opt.tangent_reach_unit);
@@ -150,7 +160,9 @@ void check_rotation(Context& c) {
   else if (!ambiguous.empty())
     c.fail("rotation", "two rope edges leave in the same direction at knots " + list_ids(ambiguous));
   else c.pass("rotation", "file rotation = counter-clockwise order seen from outside, at every knot" +
-                             (bundled ? " (" + std::to_string(bundled) + " with ropes side by side)" : std::string()));
+                             (bundled ? " (" + std::to_string(bundled) + " with ropes side by side)" : std::string()) +
+                             (bunched_knots ? " (" + std::to_string(bunched_knots) + " touching others, judged as one)"
+                                            : std::string()));
 }
 
 // The rotation to judge turns by: the geometry's where it is clear, else the file's.

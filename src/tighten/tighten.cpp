@@ -145,12 +145,11 @@ class KnotRelaxer {
     total_length_ = net_.total_length();
   }
 
-  // The knot's ropes still leave it in the net's counter-clockwise order.
+  // The knot's ropes still leave it in the net's counter-clockwise order; knots that touch
+  // (an edge between them no longer than kTouchBand × min_edge) are judged as one bunch.
   bool layout_kept(int k) const {
-    if (net_.rotation.size() != net_.nodes.size()) return true;
-    const SurfaceDistance::Query q = dist_.query(net_.nodes[k]);
-    return geometry_allows_rotation(net_, k, offset_normal(q, net_.nodes[k]), opt_.layout_reach, net_.rotation[k],
-                                    kBundleAngle);
+    const auto normal_at = [this](const Vec3& p) { return offset_normal(dist_.query(p), p); };
+    return layout_allowed(net_, k, kTouchBand * min_edge_, normal_at, opt_.layout_reach, kBundleAngle);
   }
 
  private:

@@ -169,7 +169,9 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
 TEST(Tighten, BalancedNetsPassValidate) {
   const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
                                            testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
-                                           testing::mesh_path("torus.obj")};
+                                           testing::mesh_path("torus.obj"),
+                                           // Touching knots, judged as one by the stage and by validate:
+                                           testing::mesh_path("hammer.obj")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;

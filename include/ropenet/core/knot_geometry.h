@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
+#include <vector>
 
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/rope_graph.h"
@@ -32,6 +34,27 @@ std::optional<std::array<HalfEdgeRef, 4>> rotation_from_geometry(
 /// of each other (lying side by side) may be taken in either order.
 bool geometry_allows_rotation(const RopeGraph& graph, int node, const Vec3& normal, double reach,
                               const std::array<HalfEdgeRef, 4>& rotation, double tie_angle);
+
+/// Knots joined by an edge no longer than `touch_length` lie against each other: one bunched
+/// knot. The bunch of `node`: the knots reached from it over such edges (loops excluded), in
+/// breadth-first order from `node` along the file rotation (deterministic).
+std::vector<int> knot_bunch(const RopeGraph& graph, int node, double touch_length);
+
+/// The rotation of `node`'s bunch contracted to one knot: the file rotations merged across a
+/// spanning tree of its touching edges (at each contracted edge the far knot's half-edges,
+/// from the one after it round to the one before it, take its place), without the half-edges
+/// of the bunch's other touching edges (ropes inside the bunch). For a single knot, its
+/// rotation.
+std::vector<HalfEdgeRef> bunch_rotation(const RopeGraph& graph, const std::vector<int>& bunch, double touch_length);
+
+/// The layout rule of the tightened net (docs/design-notes.md, "Tighten", "Layout"): a knot
+/// that touches no other knot must allow its rotation (geometry_allows_rotation, with the
+/// normal at its position); the knots of a bunch are judged as one, by the bunch's contracted
+/// rotation against the directions of its outer ropes seen from the bunch's centre (each read
+/// where the rope is `reach` beyond the farthest knot of the bunch from the centre), in the
+/// tangent plane of the normal at the centre. `normal_at(p)`: the outward normal at p.
+bool layout_allowed(const RopeGraph& graph, int node, double touch_length,
+                    const std::function<Vec3(const Vec3&)>& normal_at, double reach, double tie_angle);
 
 /// True if `a` and `b` hold the same cyclic order (a rotation of one another).
 bool same_cyclic_order(const std::array<HalfEdgeRef, 4>& a, const std::array<HalfEdgeRef, 4>& b);
