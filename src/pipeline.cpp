@@ -153,6 +153,11 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
     throw UsageError("--sdf-clusters must be between 2 and 20");
   if (!(options.sdf_smoothing >= 0 && options.sdf_smoothing <= 10))
     throw UsageError("--sdf-smoothing must be between 0 and 10");
+  if (options.max_input_faces < 1) throw UsageError("--max-input-faces must be positive");
+  if (static_cast<long>(input.polygons.size()) > options.max_input_faces)
+    throw InputError(input.source.empty() ? input_path : input.source, 0,
+                     std::to_string(input.polygons.size()) + " faces, over the limit of " +
+                         std::to_string(options.max_input_faces) + " (--max-input-faces)");
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   result.input_path = input_path;

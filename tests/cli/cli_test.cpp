@@ -2,7 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.h"
@@ -113,6 +122,72 @@ TEST(Cli, JsonLogIsOneJsonObjectPerLine) {
   const auto r = run_cli("run shape:sphere --stop-after intake --target-faces 2000 --json-log -o '" + out + "'");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("{\"event\":\"stage_begin\",\"stage\":\"intake\"}"), std::string::npos) << r.err;
+}
+
+TEST(Cli, AnInputOverTheFaceLimitIsRefusedBeforeAnyWork) {
+  const std::string out = scratch_dir("cli") + "/big";
+  const auto r = run_cli("run shape:cube --max-input-faces 100 -q -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("over the limit of 100 (--max-input-faces)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// SIGINT in the middle of a run: the process ends and leaves no folder, whole or partial.
+TEST(Cli, AnInterruptedRunLeavesNothingBehind) {
+  const std::string dir = scratch_dir("cli");
+  const std::string out = dir + "/sphere";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    signal(SIGINT, SIG_DFL);
+    const int devnull = open("/dev/null", O_WRONLY);
+    dup2(devnull, 2);
+    execl(ROPENET_BINARY, ROPENET_BINARY, "run", "shape:sphere", "-q", "-o", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the interrupt; exit " << WEXITSTATUS(status);
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(fs::is_empty(dir)) << fs::directory_iterator(dir)->path();
+}
+
+// Timings aside, a run's result does not depend on the thread count or on the run (DESIGN §7).
+TEST(Cli, TheSameRunGivesTheSameBytesWithOneOrTwoThreadsAndTwice) {
+  const std::string dir = scratch_dir("cli");
+  const auto strip_timings = [](nlohmann::json j) {
+    std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
+      if (v.is_array())
+        for (auto& x : v) strip(x);
+      if (!v.is_object()) return;
+      for (auto it = v.begin(); it != v.end();) {
+        const std::string k = it.key();
+        const auto ends = [&](const std::string& s) { return k.size() >= s.size() && k.compare(k.size() - s.size(), s.size(), s) == 0; };
+        if (k == "timings_s" || ends("seconds") || ends("_ms") || ends("per_second")) it = v.erase(it);
+        else strip(*it++);
+      }
+    };
+    strip(j);
+    return j.dump(1);
+  };
+  std::vector<std::string> json, net, guide;
+  for (const char* threads : {"1", "2", "2"}) {
+    const std::string out = dir + "/t" + std::to_string(json.size());
+    const auto r = run_cli(std::string("run shape:capsule --mass-kg 100 -q --threads ") + threads + " -o '" + out + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json.push_back(strip_timings(nlohmann::json::parse(ropenet::testing::read_file(out + "/ropenet.json"))));
+    net.push_back(ropenet::testing::read_file(out + "/net.obj"));
+    guide.push_back(ropenet::testing::read_file(out + "/assembly.md"));
+  }
+  for (int i : {1, 2}) {
+    EXPECT_EQ(json[i], json[0]) << "run " << i;
+    EXPECT_EQ(net[i], net[0]) << "run " << i;
+    EXPECT_EQ(guide[i], guide[0]) << "run " << i;
+  }
+  EXPECT_NE(json[0].find("\"circuit\""), std::string::npos);  // a whole run, not a stub
 }
 
 }  // namespace

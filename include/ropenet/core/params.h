@@ -37,6 +37,10 @@ struct RunOptions {
   std::uint64_t seed = 1;                ///< drives every random choice
   int threads = 0;                       ///< 0 = all hardware threads
   int target_faces = 20000;              ///< remeshing target (faces)
+  /// Inputs with more polygons are refused (bad input) before any work: larger files are
+  /// simplified to target_faces by the remeshing, but reading and cleaning them first costs
+  /// memory in proportion (about 0.5 kB per face).
+  long max_input_faces = 5000000;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)
