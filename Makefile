@@ -11,7 +11,7 @@ DEB_PACKAGES := cmake g++ make ccache pkg-config \
   libeigen3-dev libcgal-dev libboost-dev libgmp-dev libmpfr-dev \
   libembree-dev libglpk-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
 
-.PHONY: demo test deps build clean
+.PHONY: demo test sanitize deps build clean
 
 demo: build
 	./$(BUILD)/ropenet demo -o out/demo
@@ -22,6 +22,15 @@ test: build
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j $(JOBS)
+
+# The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (any report fails
+# the test that triggered it), in its own build folder.
+ASAN_BUILD ?= build-asan
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROPENET_SANITIZE=ON -DROPENET_BENCH=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS)
 
 # Installs only what is missing; a machine that has everything pays one dpkg-query.
 deps:
@@ -35,4 +44,4 @@ deps:
 	fi
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(ASAN_BUILD) out
