@@ -2,6 +2,7 @@
 // Exit codes: 0 ok · 1 validate found a broken invariant · 2 usage · 3 bad input ·
 // 4 no valid net (or a stage not implemented yet) · 5 net written but no safe hoist plan.
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -32,9 +33,12 @@ class ConsoleProgress : public Progress {
   }
   void stage_end(const std::string& stage, double seconds) override {
     if (quiet_) return;
+    // The process's peak resident set so far: what each stage adds to it shows in a scaling run.
+    struct rusage usage {};
+    getrusage(RUSAGE_SELF, &usage);
     if (json_)
-      std::fprintf(stderr, "{\"event\":\"stage_end\",\"stage\":\"%s\",\"seconds\":%.6f}\n",
-                   stage.c_str(), seconds);
+      std::fprintf(stderr, "{\"event\":\"stage_end\",\"stage\":\"%s\",\"seconds\":%.6f,\"peak_mb\":%.1f}\n",
+                   stage.c_str(), seconds, usage.ru_maxrss / 1024.0);
     else std::fprintf(stderr, "[ropenet] %-9s done in %.2f s\n", stage.c_str(), seconds);
   }
   void note(const std::string& text) override {
