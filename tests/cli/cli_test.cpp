@@ -90,11 +90,13 @@ TEST(Cli, StopAfterLoopsWritesClosedKeyLoopsInModelUnits) {
 
 TEST(Cli, AFullRunWritesTheNetThePlanAndTheGuideAndValidates) {
   // The sphere's net tightens and, at 100 kg, hoists: the run goes through assembly.
-  const std::string out = scratch_dir("cli") + "/sphere";
+  const std::string dir = scratch_dir("cli"), out = dir + "/sphere";
   const auto r = run_cli("run shape:sphere --mass-kg 100 -q -o '" + out + "'");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const char* file : {"ropenet.json", "surface.obj", "net.obj", "assembly.md"})
     EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
+  // Nothing is left beside the result (its temporary folder was renamed into place).
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "sphere") << e.path();
   const std::string guide = ropenet::testing::read_file(out + "/assembly.md");
   EXPECT_NE(guide.find("Start at **knot"), std::string::npos);
   EXPECT_NE(guide.find("Turn **"), std::string::npos);
