@@ -91,6 +91,50 @@ target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropen
 target_compile_options(ropenet_lib PRIVATE ${ROPENET_WARNINGS})
 target_compile_definitions(ropenet_lib PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
 
+# --- the report page: viewer/ bundled into one HTML template, compiled into the library --------
+# npm ci (only when viewer/node_modules is missing or the lock file changed), then esbuild
+# bundles three.js and viewer/src into one page (viewer/build.mjs), then the page becomes a byte
+# array in a generated .cpp. Only the small ropenet_viewer library depends on these steps, and
+# ropenet_lib takes it as an interface link: no CGAL object waits for npm.
+find_program(ROPENET_NODE node)
+find_program(ROPENET_NPM npm)
+if(NOT ROPENET_NODE OR NOT ROPENET_NPM)
+  message(FATAL_ERROR "node and npm are needed to build the report page (viewer/): "
+                      "run `make deps` as root, or install them (Debian: apt-get install nodejs npm)")
+endif()
+execute_process(COMMAND "${ROPENET_NODE}" --version OUTPUT_VARIABLE _node_version
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT _node_version MATCHES "^v([0-9]+)\\." OR CMAKE_MATCH_1 LESS 18)
+  message(FATAL_ERROR "node ${_node_version} is too old for the report page's build: 18 or newer is needed")
+endif()
+set(ROPENET_VIEWER_DIR "${CMAKE_SOURCE_DIR}/viewer")
+set(_viewer_installed "${ROPENET_VIEWER_DIR}/node_modules/.package-lock.json")
+add_custom_command(OUTPUT "${_viewer_installed}"
+  COMMAND "${CMAKE_COMMAND}" -E env PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1
+          "${ROPENET_NPM}" ci --no-audit --no-fund --loglevel=error
+  COMMAND "${CMAKE_COMMAND}" -E touch "${_viewer_installed}"
+  DEPENDS "${ROPENET_VIEWER_DIR}/package.json" "${ROPENET_VIEWER_DIR}/package-lock.json"
+  WORKING_DIRECTORY "${ROPENET_VIEWER_DIR}"
+  COMMENT "viewer: npm ci (three, esbuild, playwright-core)"
+  VERBATIM)
+file(GLOB _viewer_sources CONFIGURE_DEPENDS "${ROPENET_VIEWER_DIR}/src/*")
+set(ROPENET_REPORT_TEMPLATE "${CMAKE_BINARY_DIR}/viewer/report-template.html")
+add_custom_command(OUTPUT "${ROPENET_REPORT_TEMPLATE}"
+  COMMAND "${ROPENET_NODE}" "${ROPENET_VIEWER_DIR}/build.mjs" "${ROPENET_REPORT_TEMPLATE}"
+  DEPENDS "${_viewer_installed}" ${_viewer_sources} "${ROPENET_VIEWER_DIR}/index.html"
+          "${ROPENET_VIEWER_DIR}/build.mjs"
+  COMMENT "viewer: bundling the report page"
+  VERBATIM)
+set(_viewer_cpp "${CMAKE_BINARY_DIR}/viewer/report_template.cpp")
+add_custom_command(OUTPUT "${_viewer_cpp}"
+  COMMAND "${CMAKE_COMMAND}" -DINPUT=${ROPENET_REPORT_TEMPLATE} -DOUTPUT=${_viewer_cpp}
+          -P "${ROPENET_VIEWER_DIR}/embed_template.cmake"
+  DEPENDS "${ROPENET_REPORT_TEMPLATE}" "${ROPENET_VIEWER_DIR}/embed_template.cmake"
+  COMMENT "viewer: embedding the report page"
+  VERBATIM)
+add_library(ropenet_viewer STATIC "${_viewer_cpp}")
+target_link_libraries(ropenet_lib INTERFACE ropenet_viewer)
+
 # --- the command-line program: build/ropenet ------------------------------------------------
 add_executable(ropenet apps/ropenet/main.cpp)
 target_link_libraries(ropenet PRIVATE ropenet_lib CLI11::CLI11)

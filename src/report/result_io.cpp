@@ -14,6 +14,8 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/intake/read_mesh.h"
+#include "ropenet/report/viewer.h"
+#include "report/result_json.h"
 
 #ifndef ROPENET_VERSION
 #define ROPENET_VERSION "0.0.0"
@@ -316,7 +318,7 @@ const std::vector<std::string>& result_file_names() {
   return names;
 }
 
-std::string result_to_json(const RunResult& r) {
+json result_json(const RunResult& r) {
   const Frame& frame = r.intake.frame;
   json j;
   j["format"] = kFormatName;
@@ -373,8 +375,10 @@ std::string result_to_json(const RunResult& r) {
   for (const StageTiming& t : r.timings) timings[t.stage] = t.seconds;
   timings["total"] = r.total_seconds;
   j["timings_s"] = timings;
-  return j.dump(1) + "\n";
+  return j;
 }
+
+std::string result_to_json(const RunResult& r) { return result_json(r).dump(1) + "\n"; }
 
 void write_result_folder(const RunResult& r, const std::string& dir) {
   const fs::path target = fs::absolute(fs::path(dir)).lexically_normal();
@@ -397,6 +401,7 @@ void write_result_folder(const RunResult& r, const std::string& dir) {
     write_text(tmp / "surface.obj", surface_obj(r.intake.surface, r.intake.frame));
     if (r.net) write_text(tmp / "net.obj", net_obj(*r.net, r.intake.frame));
     if (r.assembly) write_text(tmp / "assembly.md", assembly_markdown(*r.assembly, r.input_path, r.hoist));
+    if (r.net) write_text(tmp / "report.html", report_html(r));
     const bool replacing = fs::exists(target);
     if (replacing) fs::rename(target, old);
     try {
