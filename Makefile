@@ -1,20 +1,27 @@
 # ropenet — the two commands a user needs (README "Quick start"):
-#   make demo   set up, build Release, run the built-in demo object into out/demo
+#   make demo   set up, build Release, run the built-in demo object into out/demo, and take a
+#               screenshot of its report page (out/demo/report.png)
 #   make test   set up, build Release, run the whole test suite through ctest
 # Set-up installs missing Debian packages with apt-get (as root; skipped quickly when present).
 
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-# Debian 12 packages the build and the tests need.
+# Debian 12 packages the build and the tests need (chromium: the report page's browser test).
 DEB_PACKAGES := cmake g++ make ccache pkg-config \
   libeigen3-dev libcgal-dev libboost-dev libgmp-dev libmpfr-dev \
-  libembree-dev libglpk-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libembree-dev libglpk-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev \
+  chromium
+# node (18 or newer) and npm build the report page (viewer/). Any node with its npm will do; a
+# NodeSource nodejs brings its own npm and conflicts with Debian's npm package, so Debian's
+# nodejs and npm are installed only when the commands are missing, not when the packages are.
+NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)
 
 .PHONY: demo test sanitize deps build clean
 
 demo: build
 	./$(BUILD)/ropenet demo -o out/demo
+	node viewer/screenshot.mjs out/demo/report.html out/demo/report.png
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -37,6 +44,7 @@ deps:
 	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(DEB_PACKAGES) 2>/dev/null | \
 	  awk '$$NF == "installed" {print $$1}' | sort > .deps-present; \
 	  for p in $(DEB_PACKAGES); do grep -qx "$$p" .deps-present || echo "$$p"; done; rm -f .deps-present); \
+	missing=$$(echo $$missing $(NODE_PACKAGES)); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:" $$missing; \
 	  if [ "$$(id -u)" -ne 0 ]; then echo "run as root (or install them yourself): apt-get install $$missing"; exit 1; fi; \

@@ -21,3 +21,11 @@ endfunction()
 foreach(folder core intake loops field trace network tighten hoist assembly report cli batch pipeline)
   ropenet_test_folder(${folder})
 endforeach()
+
+# The report page in a real browser: Debian's Chromium, headless, driven by playwright-core from
+# viewer/node_modules (installed by the build). It runs the demo itself and leaves screenshots
+# in build/test-artifacts/.
+add_test(NAME report_page_browser
+  COMMAND "${ROPENET_NODE}" "${CMAKE_CURRENT_SOURCE_DIR}/report/report_page_test.mjs"
+          --ropenet "$<TARGET_FILE:ropenet>" --artifacts "${CMAKE_BINARY_DIR}/test-artifacts")
+set_tests_properties(report_page_browser PROPERTIES TIMEOUT 120 LABELS browser)
