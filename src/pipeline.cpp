@@ -4,8 +4,10 @@
 #include <chrono>
 
 #include "ropenet/core/errors.h"
+#include "ropenet/core/knot_geometry.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/intake/shapes.h"
+#include "ropenet/loops/reinforcement_loops.h"
 #include "ropenet/tighten/net_metrics.h"
 
 namespace ropenet {
@@ -114,6 +116,172 @@ void assemble_stage(RunResult& result, const RunOptions& options, Progress* prog
                    " pairings switched); cut " + std::to_string(result.assembly->cut_length_m).substr(0, 5) + " m");
 }
 
+// --- the stages: each reads what earlier stages left in `result` and adds its own ----------
+
+void intake_stage(const RawMesh& input, const RunOptions& options, Progress* progress, RunResult& result) {
+  result.intake = compute_intake(input, intake_options(options), progress);
+  if (progress) {
+    progress->fact("faces_in", result.intake.input_faces);
+    progress->fact("repair", result.intake.repair);
+    progress->fact("meters_per_unit_frame", result.intake.meters_per_unit / result.intake.frame.scale);
+  }
+}
+
+void loops_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  result.loops = compute_key_loops(result.intake.surface, loops_options(options));
+  if (progress) {
+    for (const std::string& note : result.loops->notes) progress->note(note);
+    progress->fact("key_loops", result.loops->loops.size());
+  }
+}
+
+void field_stage(Progress* progress, RunResult& result) {
+  result.field = compute_cross_field(result.intake.surface, result.loops->loops);
+  if (progress) progress->note(std::to_string(result.field->singularities.size()) + " singularities");
+}
+
+void curves_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  TraceOptions to;
+  to.threads = options.threads;
+  result.curves = trace_assistant_curves(result.intake.surface, result.loops->loops, *result.field, to);
+  if (progress)
+    progress->note(std::to_string(result.curves->stats.kept) + " of " + std::to_string(result.curves->stats.traced) +
+                   " assistant curves kept");
+}
+
+void select_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  SelectOptions so;
+  so.k1 = options.k1;
+  so.k2 = options.k2;
+  so.seed = options.seed;
+  SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves, so);
+  if (progress) {
+    progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +
+                   " rope edges from " + std::to_string(sel.stats.selected) + " of " +
+                   std::to_string(sel.stats.candidates) + " curves (" + std::to_string(sel.stats.rounds) + " solves)");
+    for (const std::string& r : sel.stats.relaxations) progress->note("relaxed: " + r);
+    progress->fact("knots", sel.graph.num_nodes());
+    progress->fact("rope_length_unit", sel.graph.total_length());
+  }
+  result.net = std::move(sel.graph);
+  result.selection = sel.stats;
+}
+
+void tighten_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  TightenOptions to;
+  to.rope_radius = rope_radius_unit(result.intake, options);
+  to.friction = options.friction;
+  TightenResult t = tighten_net(result.intake.surface, *result.net, to);
+  if (progress) {
+    progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
+                   std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
+                   std::to_string(t.stats.max_residual).substr(0, 6) + ", " + std::to_string(t.stats.rounds) +
+                   " rounds of knot moves");
+    progress->fact("rope_length_unit", t.stats.length_after);
+    progress->fact("max_knot_residual", t.stats.max_residual);
+  }
+  // A tightened net must keep its layout and balance its knots (DESIGN §6); the relaxation
+  // does not reach that on every net yet (docs/design-notes.md), and then the run stops
+  // rather than write a net that breaks the invariants.
+  if (!t.stats.layout_kept)
+    throw NoNetError("tightening changed the net's layout (a rope slid across a knot); not written");
+  if (!t.stats.converged)
+    throw NoNetError("tightening stopped short of force balance (max knot residual " +
+                     std::to_string(t.stats.max_residual).substr(0, 6) + " > " + std::to_string(to.residual_tol) +
+                     "); not written");
+  measure_tightened_net(result.intake.surface, t, to);
+  result.net = std::move(t.graph);
+  result.tightening = t.stats;
+  result.metrics.max_knot_residual = t.stats.max_residual;
+  result.metrics.max_penetration_unit = t.stats.max_penetration;
+  if (t.stats.tightness_edges > 0) result.metrics.tightness = t.stats.tightness_max;
+  if (progress) {
+    progress->fact("max_penetration_unit", t.stats.max_penetration);
+    if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+  }
+}
+
+void stage_body(Stage stage, const RawMesh& input, const RunOptions& options, Progress* progress, RunResult& result) {
+  switch (stage) {
+    case Stage::kIntake: return intake_stage(input, options, progress, result);
+    case Stage::kLoops: return loops_stage(options, progress, result);
+    case Stage::kField: return field_stage(progress, result);
+    case Stage::kCurves: return curves_stage(options, progress, result);
+    case Stage::kSelect: return select_stage(options, progress, result);
+    case Stage::kTighten: return tighten_stage(options, progress, result);
+    case Stage::kHoist: return plan_hoist_stage(result, options, progress);
+    case Stage::kAssembly: return assemble_stage(result, options, progress);
+    default: throw NotImplementedError(stage_name(stage));
+  }
+}
+
+// Midpoints of the edges whose stress in the plan found is over the limit.
+std::vector<Vec3> overloaded_midpoints(const RunResult& result) {
+  std::vector<Vec3> points;
+  const HoistPlan& plan = *result.hoist;
+  for (size_t e = 0; e < plan.edge_stress_pa.size() && e < result.net->edges.size(); ++e)
+    if (plan.edge_stress_pa[e] > plan.material.yield_pa) {
+      const Polyline& line = result.net->edges[e].polyline;
+      points.push_back(point_at_arc_length(line, 0.5 * polyline_length(line)));
+    }
+  return points;
+}
+
+// Paper §5.2, loop reinforcement: while no plan keeps every rope under the limit, closed
+// field-aligned loops through the overloaded edges become key loops and the net is made again
+// (field, curves, selection, tightening, hoist plan). A round that finds no loop, cannot make
+// or tighten its net, or whose plan is no less overloaded, ends the reinforcement with the
+// last net kept. Its time is recorded
+// as the pseudo-stage "reinforce".
+void reinforce(const RawMesh& input, const RunOptions& options, Progress* progress, RunResult& result) {
+  const auto start = std::chrono::steady_clock::now();
+  bool ran = false;
+  for (int round = 1; round <= options.reinforcement_rounds && result.hoist && !result.hoist->valid; ++round) {
+    const std::vector<Vec3> through = overloaded_midpoints(result);
+    if (through.empty()) {
+      if (progress)
+        progress->note("reinforcement: no edge is over the limit (no anchor pair holds the net): nothing to reinforce");
+      break;
+    }
+    if (!ran && progress) progress->stage_begin("reinforce");
+    ran = true;
+    const ReinforcementLoops added =
+        reinforcement_loops(result.intake.surface, *result.field, result.loops->loops, through);
+    if (progress)
+      for (const std::string& note : added.notes) progress->note(note);
+    if (added.loops.empty()) break;
+    RunResult next = result;
+    next.loops->loops.insert(next.loops->loops.end(), added.loops.begin(), added.loops.end());
+    try {
+      for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
+        stage_body(stage, input, options, progress, next);
+    } catch (const NoNetError& e) {
+      if (progress)
+        progress->note("reinforcement round " + std::to_string(round) + ": " + e.what() + "; the net of round " +
+                       std::to_string(round - 1) + " is kept");
+      break;
+    }
+    // A round is kept only if its plan is safe or less overloaded than the one before.
+    const bool better = next.hoist->valid || (next.hoist_stats->feasible_pairs > 0 &&
+                                              next.hoist->max_stress_pa < result.hoist->max_stress_pa);
+    if (!better) {
+      if (progress)
+        progress->note("reinforcement round " + std::to_string(round) + ": max stress " +
+                       std::to_string(next.hoist_stats->max_stress_ratio).substr(0, 5) + " of the limit, no better than " +
+                       std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5) + "; the net of round " +
+                       std::to_string(round - 1) + " is kept");
+      break;
+    }
+    next.hoist->reinforcement_rounds = round;
+    result = std::move(next);
+    if (progress) progress->fact("reinforcement_rounds", round);
+  }
+  if (!ran) return;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (progress) progress->stage_end("reinforce", seconds);
+  result.timings.push_back({"reinforce", seconds});
+}
+
 }  // namespace
 
 RawMesh load_input(const std::string& path) {
@@ -164,109 +332,8 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path,
   result.options = options;
 
   for (Stage stage : kAllStages) {
-    switch (stage) {
-      case Stage::kIntake:
-        run_stage(stage, result, progress, [&] {
-          result.intake = compute_intake(input, intake_options(options), progress);
-          if (progress) {
-            progress->fact("faces_in", result.intake.input_faces);
-            progress->fact("repair", result.intake.repair);
-            progress->fact("meters_per_unit_frame", result.intake.meters_per_unit / result.intake.frame.scale);
-          }
-        });
-        break;
-      case Stage::kLoops:
-        run_stage(stage, result, progress, [&] {
-          result.loops = compute_key_loops(result.intake.surface, loops_options(options));
-          if (progress) {
-            for (const std::string& note : result.loops->notes) progress->note(note);
-            progress->fact("key_loops", result.loops->loops.size());
-          }
-        });
-        break;
-      case Stage::kField:
-        run_stage(stage, result, progress, [&] {
-          result.field = compute_cross_field(result.intake.surface, result.loops->loops);
-          if (progress)
-            progress->note(std::to_string(result.field->singularities.size()) + " singularities");
-        });
-        break;
-      case Stage::kCurves:
-        run_stage(stage, result, progress, [&] {
-          TraceOptions to;
-          to.threads = options.threads;
-          result.curves = trace_assistant_curves(result.intake.surface, result.loops->loops,
-                                                 *result.field, to);
-          if (progress)
-            progress->note(std::to_string(result.curves->stats.kept) + " of " +
-                           std::to_string(result.curves->stats.traced) + " assistant curves kept");
-        });
-        break;
-      case Stage::kSelect:
-        run_stage(stage, result, progress, [&] {
-          SelectOptions so;
-          so.k1 = options.k1;
-          so.k2 = options.k2;
-          so.seed = options.seed;
-          SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves, so);
-          if (progress) {
-            progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " +
-                           std::to_string(sel.graph.num_edges()) + " rope edges from " +
-                           std::to_string(sel.stats.selected) + " of " + std::to_string(sel.stats.candidates) +
-                           " curves (" + std::to_string(sel.stats.rounds) + " solves)");
-            for (const std::string& r : sel.stats.relaxations) progress->note("relaxed: " + r);
-            progress->fact("knots", sel.graph.num_nodes());
-            progress->fact("rope_length_unit", sel.graph.total_length());
-          }
-          result.net = std::move(sel.graph);
-          result.selection = sel.stats;
-        });
-        break;
-      case Stage::kTighten:
-        run_stage(stage, result, progress, [&] {
-          TightenOptions to;
-          to.rope_radius = rope_radius_unit(result.intake, options);
-          to.friction = options.friction;
-          TightenResult t = tighten_net(result.intake.surface, *result.net, to);
-          if (progress)
-            progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
-                           std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
-                           std::to_string(t.stats.max_residual).substr(0, 6) + ", " +
-                           std::to_string(t.stats.rounds) + " rounds of knot moves");
-          if (progress) {
-            progress->fact("rope_length_unit", t.stats.length_after);
-            progress->fact("max_knot_residual", t.stats.max_residual);
-          }
-          // A tightened net must keep its layout and balance its knots (DESIGN §6); the
-          // relaxation does not reach that on every net yet (docs/design-notes.md), and then
-          // the run stops rather than write a net that breaks the invariants.
-          if (!t.stats.layout_kept)
-            throw NoNetError("tightening changed the net's layout (a rope slid across a knot); not written");
-          if (!t.stats.converged)
-            throw NoNetError("tightening stopped short of force balance (max knot residual " +
-                             std::to_string(t.stats.max_residual).substr(0, 6) + " > " +
-                             std::to_string(to.residual_tol) + "); not written");
-          measure_tightened_net(result.intake.surface, t, to);
-          result.net = std::move(t.graph);
-          result.tightening = t.stats;
-          result.metrics.max_knot_residual = t.stats.max_residual;
-          result.metrics.max_penetration_unit = t.stats.max_penetration;
-          if (t.stats.tightness_edges > 0) result.metrics.tightness = t.stats.tightness_max;
-          if (progress) {
-            progress->fact("max_penetration_unit", t.stats.max_penetration);
-            if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
-          }
-        });
-        break;
-      case Stage::kHoist:
-        run_stage(stage, result, progress, [&] { plan_hoist_stage(result, options, progress); });
-        break;
-      case Stage::kAssembly:
-        run_stage(stage, result, progress, [&] { assemble_stage(result, options, progress); });
-        break;
-      default:
-        throw NotImplementedError(stage_name(stage));
-    }
+    run_stage(stage, result, progress, [&] { stage_body(stage, input, options, progress, result); });
+    if (stage == Stage::kHoist) reinforce(input, options, progress, result);
     if (stage == options.stop_after) break;
   }
   result.total_seconds =

@@ -35,6 +35,33 @@ TEST(Pipeline, AFullRunEndsWithTheRopesCircuitAndGuide) {
   EXPECT_EQ(tied, r.net->num_nodes());  // every knot tied once (the start at its middle pass)
 }
 
+// Paper §5.2: at 400 kg the dumbbell's net has no plan under the nylon limit (its best is about
+// 1.05 λ); a reinforcement loop through the overloaded edge, a new net around it, and the plan
+// is safe. Without the reinforcement the same run stays unsafe.
+TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
+  RunOptions opt;
+  opt.mass_kg = 400;
+  opt.stop_after = Stage::kHoist;
+  const RawMesh dumbbell = load_input("shape:dumbbell");
+  opt.reinforcement_rounds = 0;
+  const RunResult plain = run_pipeline(dumbbell, "shape:dumbbell", opt);
+  ASSERT_TRUE(plain.hoist.has_value());
+  EXPECT_FALSE(plain.hoist->valid);
+  EXPECT_EQ(plain.loops->count(LoopSource::kReinforcement), 0);
+
+  opt.reinforcement_rounds = 2;
+  const RunResult reinforced = run_pipeline(dumbbell, "shape:dumbbell", opt);
+  ASSERT_TRUE(reinforced.hoist.has_value());
+  EXPECT_TRUE(reinforced.hoist->valid);
+  EXPECT_GE(reinforced.hoist->reinforcement_rounds, 1);
+  EXPECT_GE(reinforced.loops->count(LoopSource::kReinforcement), 1);
+  EXPECT_LE(reinforced.hoist->max_stress_pa, reinforced.hoist->material.yield_pa);
+  EXPECT_GT(reinforced.net->num_edges(), 0);
+  bool timed = false;
+  for (const StageTiming& t : reinforced.timings) timed |= t.stage == "reinforce";
+  EXPECT_TRUE(timed);
+}
+
 TEST(Pipeline, StageNamesRoundTrip) {
   for (Stage s : kAllStages) EXPECT_EQ(parse_stage(stage_name(s)), s);
   EXPECT_FALSE(parse_stage("loop").has_value());

@@ -41,6 +41,8 @@ struct RunOptions {
   /// simplified to target_faces by the remeshing, but reading and cleaning them first costs
   /// memory in proportion (about 0.5 kB per face).
   long max_input_faces = 5000000;
+  /// Rounds of loop reinforcement (paper §5.2) when no plan keeps the ropes under the limit.
+  int reinforcement_rounds = 2;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)
