@@ -71,6 +71,26 @@ class KnotRelaxer {
     for (int k = 0; k < net_.num_nodes(); ++k) guarded_[k] = layout_kept(k);
   }
 
+  // A knot whose ropes left the net's order when its edges were first shortened is pulled by
+  // them out of place: a real knot would slide until its ropes leave it in the order it is tied
+  // in. Small moves about it (eight directions in its tangent plane, growing from half its
+  // size) are tried, the smallest that brings its ropes back in order kept — if its edges
+  // stay clear of the object and of the other ropes (no more rope pairs meeting away from the
+  // knots than before), no knot's guarded layout changes, no edge shrinks through the knot
+  // size and the net stays no longer than it started. A restored knot is guarded from then
+  // on. Returns the number of knots restored.
+  int restore_layouts() {
+    int restored = 0;
+    for (int k = 0; k < net_.num_nodes(); ++k) {
+      if (guarded_[k]) continue;
+      if (layout_kept(k) || restore_layout(k)) {
+        guarded_[k] = true;
+        ++restored;
+      }
+    }
+    return restored;
+  }
+
   KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
   double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
 
@@ -153,6 +173,103 @@ class KnotRelaxer {
   }
 
  private:
+  bool restore_layout(int k) {
+    const Vec3 knot = net_.nodes[k];
+    const SurfaceDistance::Query q = dist_.query(knot);
+    const Vec3 n = offset_normal(q, knot);
+    const bool on_surface = q.signed_distance <= contact_;
+    const Vec3 x = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized(), y = n.cross(x);
+    const std::vector<int> edges = incident_edges(k);
+    std::vector<Polyline> saved;
+    for (int e : edges) saved.push_back(net_.edges[e].polyline);
+    double shortest = 1e300;
+    for (const Polyline& line : saved) shortest = std::min(shortest, polyline_length(line));
+    const double edges_before = edges_length(edges);
+    const int meetings_before = meetings(edges);
+    for (const double scale : {0.5, 1.0, 2.0, 4.0}) {
+      const double size = scale * knot_size_;
+      if (size > 0.5 * shortest) break;
+      double best = 1e300;
+      Vec3 best_at = knot;
+      std::vector<Polyline> best_lines;
+      for (int a = 0; a < 8; ++a) {
+        const Vec3 moved = place_knot(knot + size * (std::cos(a * M_PI / 4) * x + std::sin(a * M_PI / 4) * y), on_surface);
+        if (segment_crosses_object(dist_, knot, moved)) continue;
+        net_.nodes[k] = moved;
+        bool ok = true;
+        for (size_t i = 0; i < edges.size() && ok; ++i)
+          if ((ok = drag_edge(edges[i], saved[i]))) shorten(edges[i]);
+        for (size_t i = 0; i < edges.size() && ok; ++i) {
+          const double l = polyline_length(net_.edges[edges[i]].polyline);
+          ok = l >= min_edge_ || l >= polyline_length(saved[i]);
+        }
+        const double longer = edges_length(edges) - edges_before;
+        if (ok && longer < best && total_length_ + longer <= length_limit_ && layout_kept(k) && layouts_kept_around(k) &&
+            meetings(edges) <= meetings_before) {
+          best = longer;
+          best_at = moved;
+          best_lines.clear();
+          for (int e : edges) best_lines.push_back(net_.edges[e].polyline);
+        }
+        net_.nodes[k] = knot;
+        for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
+      }
+      if (best_lines.empty()) continue;
+      net_.nodes[k] = best_at;
+      for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = best_lines[i];
+      total_length_ += best;
+      return true;
+    }
+    return false;
+  }
+
+  // Rope pairs (one of `edges`, the other any edge) whose centre lines come within a rope's
+  // radius of each other away from their knots (a knot's size): ropes passing through or
+  // pressing on one another.
+  int meetings(const std::vector<int>& edges) const {
+    int count = 0;
+    const auto box = [this](int e) {
+      Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+      for (const Vec3& p : net_.edges[e].polyline) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+      return std::make_pair(lo, hi);
+    };
+    for (int a : edges) {
+      const auto [alo, ahi] = box(a);
+      for (int b = 0; b < net_.num_edges(); ++b) {
+        if (b == a || (std::find(edges.begin(), edges.end(), b) != edges.end() && b < a)) continue;
+        const auto [blo, bhi] = box(b);
+        if (((alo - bhi).array() > opt_.rope_radius).any() || ((blo - ahi).array() > opt_.rope_radius).any()) continue;
+        count += ropes_meet(net_.edges[a], net_.edges[b]);
+      }
+    }
+    return count;
+  }
+
+  bool ropes_meet(const RopeEdge& A, const RopeEdge& B) const {
+    const auto near_knot = [&](const Vec3& p) {
+      for (int end : {A.ends[0], A.ends[1], B.ends[0], B.ends[1]})
+        if ((p - net_.nodes[end]).norm() < knot_size_) return true;
+      return false;
+    };
+    for (size_t i = 1; i < A.polyline.size(); ++i)
+      for (size_t j = 1; j < B.polyline.size(); ++j) {
+        const auto [p, q] = closest_points(A.polyline[i - 1], A.polyline[i], B.polyline[j - 1], B.polyline[j]);
+        if ((p - q).norm() < opt_.rope_radius && !near_knot(p) && !near_knot(q)) return true;
+      }
+    return false;
+  }
+
+  // Nearest points of segments [a, b] and [c, d].
+  static std::pair<Vec3, Vec3> closest_points(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const Vec3 u = b - a, v = d - c, w = a - c;
+    const double A = u.dot(u), B = u.dot(v), C = v.dot(v), D = u.dot(w), E = v.dot(w), den = A * C - B * B;
+    double s = den > 1e-18 ? std::clamp((B * E - C * D) / den, 0.0, 1.0) : 0.0;
+    const double t = C > 0 ? std::clamp((B * s + E) / C, 0.0, 1.0) : 0.0;
+    s = A > 0 ? std::clamp((B * t - D) / A, 0.0, 1.0) : 0.0;
+    const double t2 = C > 0 ? std::clamp((B * s + E) / C, 0.0, 1.0) : 0.0;
+    return {a + s * u, c + t2 * v};
+  }
+
   // The largest residual at k and the far knots of its edges (a move changes all of them).
   double worst_residual_around(int k) const {
     double worst = residual(k);
@@ -323,6 +440,7 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.uncrossed_knots = relax.uncross_ropes();
   relax.record_layout();
   relax.limit_length(st.length_before);
+  if (opt.move_knots) st.restored_knots = relax.restore_layouts();
   const int knots = result.graph.num_nodes();
   // Rounds until balanced, until no knot can move, or until ten rounds bring the worst
   // residual down by less than 1 % (knots that only shuffle about a stuck one).

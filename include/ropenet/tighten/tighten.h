@@ -55,6 +55,7 @@ struct TightenStats {
   int knot_moves = 0;         ///< accepted knot moves
   int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
   int uncrossed_knots = 0;    ///< knots whose ropes came out crossed and were exchanged back
+  int restored_knots = 0;      ///< knots whose ropes left their order and were moved till they kept it
   int blocked_edges = 0;      ///< edge shortenings stopped because every step crossed the object
   double max_residual = 0;    ///< largest knot residual at the end (tied, at tension_ratio)
   double max_equal_tension_residual = 0;  ///< the same with one tension (paper eq. 11)
