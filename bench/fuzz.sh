@@ -29,6 +29,16 @@ for t in $TARGETS; do
     ext=$(echo "${f##*.}" | tr 'A-Z' 'a-z')
     if [ "$t" = any ] || [ "$ext" = "$t" ]; then cp "$f" "$seeds/"; fi
   done
+  if [ "$t" = ply ] || [ "$t" = any ]; then
+    # No PLY among the shared meshes: a tetrahedron in ASCII and in binary little endian.
+    printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' > "$seeds/tetra_ascii.ply"
+    python3 -c "
+import struct, sys
+h = b'ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n'
+v = b''.join(struct.pack('<3f', *p) for p in [(0,0,0),(1,0,0),(0,1,0),(0,0,1)])
+f = b''.join(struct.pack('<B3i', 3, *t) for t in [(0,2,1),(0,1,3),(0,3,2),(1,2,3)])
+open(sys.argv[1], 'wb').write(h + v + f)" "$seeds/tetra_binary.ply"
+  fi
   echo "== fuzz_$t: $SECONDS_EACH s, seeds $(ls "$seeds" | wc -l)"
   "$bin" -max_total_time="$SECONDS_EACH" -max_len=262144 -timeout=10 -rss_limit_mb=4096 \
     -artifact_prefix="$crashes/" -print_final_stats=1 "$corpus" "$seeds" 2>&1 |
