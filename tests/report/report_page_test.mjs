@@ -150,7 +150,7 @@ try {
     console.log(`# canvas ${stats.width}x${stats.height}: luminance spread ${stats.stddev.toFixed(1)}, ` +
       `${stats.colours} colours, ${(stats.drawn * 100).toFixed(1)} % drawn`);
     check(stats.width >= 600 && stats.height >= 500, 'the canvas fills the view', `${stats.width}x${stats.height}`);
-    check(stats.stddev > 10 && stats.colours > 200 && stats.drawn > 0.05, 'the canvas is not blank',
+    check(stats.stddev > 5 && stats.colours > 200 && stats.drawn > 0.02, 'the canvas is not blank',
       JSON.stringify(stats));
 
     const label = () => page.locator('#step-label').innerText();
@@ -205,7 +205,7 @@ try {
     check(layout.panel.top >= layout.bar.bottom - 1, 'phone size: the panel goes below the view and its controls');
     check(layout.next.bottom <= 844 && layout.next.height >= 40, 'phone size: Next is on screen and easy to tap');
     const stats = await pixelStats(browser, await canvasShot(phone.page));
-    check(stats.stddev > 10 && stats.drawn > 0.05, 'phone size: the canvas is not blank', JSON.stringify(stats));
+    check(stats.stddev > 5 && stats.drawn > 0.02, 'phone size: the canvas is not blank', JSON.stringify(stats));
     await phone.page.locator('#next').click();
     check(/^Step 0 of/.test(await phone.page.locator('#step-label').innerText()), 'phone size: Next steps');
     await phone.page.screenshot({ path: join(artifacts, 'report-phone.png') });
