@@ -192,6 +192,7 @@ bool layout_allowed(const RopeGraph& graph, int node, double touch_length,
     // The first point `reach` beyond the bunch, seen from its centre (else the far end).
     const double out = radius + reach;
     Vec3 p = line.back();
+    bool leaves = false;
     for (size_t i = 1; i < line.size(); ++i) {
       if ((line[i] - centre).norm() < out) continue;
       // Where the segment leaves the ball of radius `out` (its start is inside it).
@@ -199,8 +200,13 @@ bool layout_allowed(const RopeGraph& graph, int node, double touch_length,
       const double dd = d.squaredNorm(), ad = (a - centre).dot(d), aa = (a - centre).squaredNorm() - out * out;
       const double t = dd > 0 ? (-ad + std::sqrt(std::max(0.0, ad * ad - dd * aa))) / dd : 1;
       p = a + std::clamp(t, 0.0, 1.0) * d;
+      leaves = true;
       break;
     }
+    // A rope between two knots of the bunch that never gets beyond it (longer than a touching
+    // edge, but curled up in the bunch) leaves it nowhere either: both its ends are skipped.
+    const bool inside = std::find(bunch.begin(), bunch.end(), e.ends[1 - h.end]) != bunch.end();
+    if (!leaves && inside) continue;
     directions.push_back(p - centre);
   }
   return turns_once(directions, normal.normalized(), tie_angle);

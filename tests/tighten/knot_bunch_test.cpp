@@ -80,5 +80,40 @@ TEST(KnotBunch, RopesSwappedRoundThePairChangeTheLayout) {
   for (int k : {0, 1}) EXPECT_FALSE(layout_allowed(h, k, kTouch, kNormal, kReach, kBundleAngle));
 }
 
+TEST(KnotBunch, ARopeCurledUpInsideTheBunchLeavesItNowhere) {
+  // Three knots, k0 and k1 and k1 and k2 touching; the rope from k0 to k2 (0.045, longer than
+  // a touching edge) runs north of k0 and east to k2 without ever leaving the bunch. The six
+  // outer ropes leave radially, two per knot.
+  RopeGraph g;
+  g.nodes = {Vec3(0, 0, 0), Vec3(0.03, 0, 0), Vec3(0.015, 0.026, 0)};
+  g.edges.push_back({{0, 1}, {g.nodes[0], g.nodes[1]}, EdgeKind::kAssistant});                     // e0
+  g.edges.push_back({{1, 2}, {g.nodes[1], g.nodes[2]}, EdgeKind::kAssistant});                     // e1
+  g.edges.push_back({{0, 2}, {g.nodes[0], Vec3(0, 0.03, 0), g.nodes[2]}, EdgeKind::kAssistant});  // e2
+  const std::array<std::pair<int, double>, 6> outer = {
+      {{0, 200}, {0, 250}, {1, -70}, {1, -20}, {2, 60}, {2, 120}}};  // e3 … e8: knot, degrees
+  for (const auto& [knot, degrees] : outer) {
+    const double a = degrees * M_PI / 180;
+    g.nodes.push_back(g.nodes[knot] + Vec3(std::cos(a), std::sin(a), 0));
+    g.edges.push_back({{knot, g.num_nodes() - 1}, {g.nodes[knot], g.nodes.back()}, EdgeKind::kAssistant});
+  }
+  g.rotation.resize(g.nodes.size());
+  g.rotation[0] = {HalfEdgeRef{0, 0}, HalfEdgeRef{2, 0}, HalfEdgeRef{3, 0}, HalfEdgeRef{4, 0}};
+  g.rotation[1] = {HalfEdgeRef{1, 0}, HalfEdgeRef{0, 1}, HalfEdgeRef{5, 0}, HalfEdgeRef{6, 0}};
+  g.rotation[2] = {HalfEdgeRef{7, 0}, HalfEdgeRef{8, 0}, HalfEdgeRef{2, 1}, HalfEdgeRef{1, 1}};
+  for (int i = 3; i < g.num_nodes(); ++i) g.rotation[i].fill(HalfEdgeRef{i, 1});
+  EXPECT_EQ(knot_bunch(g, 0, kTouch), (std::vector<int>{0, 1, 2}));
+  const std::vector<HalfEdgeRef> merged = bunch_rotation(g, knot_bunch(g, 0, kTouch), kTouch);
+  const std::vector<HalfEdgeRef> expected = {{5, 0}, {6, 0}, {7, 0}, {8, 0}, {2, 1}, {2, 0}, {3, 0}, {4, 0}};
+  EXPECT_EQ(merged, expected);
+  // Read from the centre the curled rope would point at its own two knots, out of order.
+  for (int k : {0, 1, 2}) EXPECT_TRUE(layout_allowed(g, k, kTouch, kNormal, kReach, kBundleAngle));
+  // Pulled out of the bunch it is an outer rope again: north-west, between k2's ropes and
+  // k0's, it is where the rotation has it; south-east, between k1's, it is not.
+  g.edges[2].polyline[1] = Vec3(-0.05, 0.05, 0);
+  for (int k : {0, 1, 2}) EXPECT_TRUE(layout_allowed(g, k, kTouch, kNormal, kReach, kBundleAngle));
+  g.edges[2].polyline[1] = Vec3(0.06, -0.03, 0);
+  for (int k : {0, 1, 2}) EXPECT_FALSE(layout_allowed(g, k, kTouch, kNormal, kReach, kBundleAngle));
+}
+
 }  // namespace
 }  // namespace ropenet

@@ -52,7 +52,9 @@ std::vector<HalfEdgeRef> bunch_rotation(const RopeGraph& graph, const std::vecto
 /// normal at its position); the knots of a bunch are judged as one, by the bunch's contracted
 /// rotation against the directions of its outer ropes seen from the bunch's centre (each read
 /// where the rope is `reach` beyond the farthest knot of the bunch from the centre), in the
-/// tangent plane of the normal at the centre. `normal_at(p)`: the outward normal at p.
+/// tangent plane of the normal at the centre; a rope between two of its knots that never gets
+/// that far from the centre is inside the bunch and skipped. `normal_at(p)`: the outward
+/// normal at p.
 bool layout_allowed(const RopeGraph& graph, int node, double touch_length,
                     const std::function<Vec3(const Vec3&)>& normal_at, double reach, double tie_angle);
 
