@@ -353,7 +353,7 @@ json result_json(const RunResult& r) {
     j["tightening"] = {{"length_before_unit", t.length_before}, {"length_after_unit", t.length_after},
                        {"rounds", t.rounds},                    {"knot_moves", t.knot_moves},
                        {"rejected_moves", t.rejected_moves},    {"blocked_edges", t.blocked_edges},
-                       {"uncrossed_knots", t.uncrossed_knots},
+                       {"uncrossed_knots", t.uncrossed_knots},  {"restored_knots", t.restored_knots},
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
                        {"max_equal_tension_residual", t.max_equal_tension_residual},
                        {"tension_ratio", t.tension_ratio},      {"min_tension_evenness", t.min_evenness},
