@@ -227,6 +227,38 @@ std::vector<Vec3> overloaded_midpoints(const RunResult& result) {
   return points;
 }
 
+// Progress of a reinforcement round: its notes go through, its facts do not (a round that is
+// not kept must not leave its knots or lengths in the log); the kept net's are told after.
+class RoundProgress : public Progress {
+ public:
+  explicit RoundProgress(Progress* to) : to_(to) {}
+  void note(const std::string& text) override {
+    if (to_) to_->note(text);
+  }
+
+ private:
+  Progress* to_;
+};
+
+// The facts of the net and plan a run ends with.
+void tell_net_facts(const RunResult& r, Progress* progress) {
+  if (!progress) return;
+  progress->fact("key_loops", r.loops->loops.size());
+  progress->fact("knots", r.net->num_nodes());
+  progress->fact("rope_length_unit", r.net->total_length());
+  if (r.tightening) {
+    progress->fact("max_knot_residual", r.tightening->max_residual);
+    progress->fact("max_penetration_unit", r.tightening->max_penetration);
+    if (r.tightening->tightness_edges > 0) progress->fact("tightness", r.tightening->tightness_max);
+  }
+  if (r.hoist_stats) {
+    progress->fact("candidate_pairs", r.hoist_stats->candidate_pairs);
+    progress->fact("feasible_pairs", r.hoist_stats->feasible_pairs);
+    if (r.hoist_stats->feasible_pairs > 0) progress->fact("max_stress_ratio", r.hoist_stats->max_stress_ratio);
+  }
+  if (r.hoist) progress->fact("hoist_valid", r.hoist->valid ? "yes" : "no");
+}
+
 // Paper §5.2, loop reinforcement: while no plan keeps every rope under the limit, closed
 // field-aligned loops through the overloaded edges become key loops and the net is made again
 // (field, curves, selection, tightening, hoist plan). A round that finds no loop, cannot make
@@ -252,9 +284,10 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
     if (added.loops.empty()) break;
     RunResult next = result;
     next.loops->loops.insert(next.loops->loops.end(), added.loops.begin(), added.loops.end());
+    RoundProgress round_progress(progress);
     try {
       for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
-        stage_body(stage, input, options, progress, next);
+        stage_body(stage, input, options, &round_progress, next);
     } catch (const NoNetError& e) {
       if (progress)
         progress->note("reinforcement round " + std::to_string(round) + ": " + e.what() + "; the net of round " +
@@ -277,6 +310,7 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
     if (progress) progress->fact("reinforcement_rounds", round);
   }
   if (!ran) return;
+  tell_net_facts(result, progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (progress) progress->stage_end("reinforce", seconds);
   result.timings.push_back({"reinforce", seconds});

@@ -1,6 +1,8 @@
 // The orchestrator: stage order, stop-after, and honest refusal of stages not built yet.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "ropenet/core/errors.h"
 #include "ropenet/pipeline.h"
 
@@ -60,6 +62,32 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   bool timed = false;
   for (const StageTiming& t : reinforced.timings) timed |= t.stage == "reinforce";
   EXPECT_TRUE(timed);
+}
+
+// A progress that keeps the last value of every fact.
+class LastFacts : public Progress {
+ public:
+  void fact(const std::string& key, double value) override { numbers[key] = value; }
+  void note(const std::string& text) override { notes += text + "\n"; }
+  std::map<std::string, double> numbers;
+  std::string notes;
+};
+
+// Spot at 100 kg: its best plan is just over the limit (about 1.01 λ); the reinforced net does
+// not tighten, so the first net is kept — and the facts the log ends with are that net's.
+TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
+  RunOptions opt;
+  opt.mass_kg = 100;
+  opt.stop_after = Stage::kHoist;
+  LastFacts facts;
+  const RunResult r = run_pipeline(load_input(std::string(ROPENET_MESH_DIR) + "/spot.obj"), "spot", opt, &facts);
+  ASSERT_TRUE(r.hoist.has_value());
+  ASSERT_FALSE(r.hoist->valid);
+  EXPECT_NE(facts.notes.find("reinforcement round 1:"), std::string::npos) << facts.notes;  // one was tried
+  EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
+  EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 0);
+  EXPECT_EQ(facts.numbers.at("knots"), r.net->num_nodes());
+  EXPECT_DOUBLE_EQ(facts.numbers.at("rope_length_unit"), r.net->total_length());
 }
 
 TEST(Pipeline, StageNamesRoundTrip) {
