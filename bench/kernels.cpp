@@ -1,7 +1,7 @@
 // Google Benchmark: the hot kernels of tightening and hoist planning on the built-in sphere's net
 // (DESIGN §7; SDF rays and tracing are in sdf_rays.cpp and field_trace.cpp): one edge made the
 // shortest rope between its knots, the whole tightening stage, and the cable statics (a convex
-// QP) of one anchor pair.
+// QP) of one anchor pair.  `build/bench/kernels`
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include "ropenet/hoist/plan.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/tighten/tighten.h"
+#include "hoist/detail/net_statics.h"
 #include "tighten/shortest_rope.h"
 
 namespace {
@@ -107,6 +108,8 @@ void BM_TightenStage(benchmark::State& state) {
 }
 BENCHMARK(BM_TightenStage)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One pair's statics as the planner solves it: the net's statics model (rope points, contacts,
+// the distance queries) built once, then one QP per pair.
 void BM_PairStatics(benchmark::State& state) {
   const Input& in = input();
   if (!in.feasible_pair) {
@@ -114,9 +117,10 @@ void BM_PairStatics(benchmark::State& state) {
     return;
   }
   const double weight = 100 * 9.81;
+  const detail::NetStatics model(in.run.intake.surface, in.tight, in.hoist);
   bool feasible = false;
   for (auto _ : state) {
-    const PairStatics s = solve_pair_statics(in.run.intake.surface, in.tight, in.pair, in.lift, in.run.intake.up, weight, in.hoist);
+    const PairStatics s = model.solve(in.pair, in.lift, in.run.intake.up, weight);
     feasible = s.feasible;
     benchmark::DoNotOptimize(s.edge_max_tension.data());
   }
@@ -124,6 +128,20 @@ void BM_PairStatics(benchmark::State& state) {
   state.counters["edges"] = in.tight.num_edges();
 }
 BENCHMARK(BM_PairStatics)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same with the model built for the pair alone (solve_pair_statics: what a caller outside
+// the planner pays).
+void BM_PairStaticsWithModel(benchmark::State& state) {
+  const Input& in = input();
+  if (!in.feasible_pair) {
+    state.SkipWithError("no candidate pair on the sphere's net holds");
+    return;
+  }
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        solve_pair_statics(in.run.intake.surface, in.tight, in.pair, in.lift, in.run.intake.up, 100 * 9.81, in.hoist));
+}
+BENCHMARK(BM_PairStaticsWithModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
