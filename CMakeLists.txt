@@ -62,6 +62,13 @@ file(GLOB ROPENET_CGAL_SOURCES CONFIGURE_DEPENDS src/backends/cgal/*.cpp)
 add_library(ropenet_cgal STATIC ${ROPENET_CGAL_SOURCES})
 target_include_directories(ropenet_cgal PRIVATE src)
 target_link_libraries(ropenet_cgal PUBLIC ropenet_core PRIVATE CGAL::CGAL CGAL::Eigen3_support)
+if(ROPENET_SANITIZE)
+  # CGAL 5.5's Eigen_sparse_matrix(dim, symmetric) leaves m_is_already_built unset and the heat
+  # method's build() swaps it (Eigen_sparse_matrix.h:107): UBSan's bool check stops every run
+  # at the field stage on that load of an indeterminate bool (harmless: it is set before use).
+  # The check is off for this one CGAL translation unit only.
+  set_source_files_properties(src/backends/cgal/heat_method.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=bool")
+endif()
 # CGAL's headers are noisy; keep our warnings off there.
 
 # --- Embree ray casting (only src/backends/embree includes it) -------------------------------
