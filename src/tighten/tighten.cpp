@@ -135,15 +135,7 @@ class KnotRelaxer {
       for (int attempt = 0; attempt < 6 && step.norm() > 1e-9; ++attempt, step *= 0.5) {
         const Vec3 moved = place_knot(knot + step, stays_on);
         if (segment_crosses_object(dist_, knot, moved)) continue;
-        net_.nodes[k] = moved;
-        bool ok = true;
-        for (size_t i = 0; i < edges.size() && ok; ++i)
-          if ((ok = drag_edge(edges[i], saved[i]))) shorten(edges[i]);
-        // Knots may come to touch but not pass into each other.
-        for (size_t i = 0; i < edges.size() && ok; ++i) {
-          const double l = polyline_length(net_.edges[edges[i]].polyline);
-          ok = l >= min_edge_ || l >= polyline_length(saved[i]);
-        }
+        const bool ok = place_knot_and_ropes(k, moved, edges, saved);
         const double longer = edges_length(edges) - edges_before;
         if (ok && total_length_ + longer <= length_limit_ && layouts_kept_around(k) &&
             worst_residual_around(k) < worst_before) {
@@ -173,6 +165,22 @@ class KnotRelaxer {
   }
 
  private:
+  // Puts knot k at `moved`, drags its edges (from `saved`) along and shortens them; false if an
+  // edge was dragged through the object or shrank through the knot size (knots may come to
+  // touch but not pass into each other). The caller restores the knot and `saved` if it rejects.
+  bool place_knot_and_ropes(int k, const Vec3& moved, const std::vector<int>& edges, const std::vector<Polyline>& saved) {
+    net_.nodes[k] = moved;
+    for (size_t i = 0; i < edges.size(); ++i) {
+      if (!drag_edge(edges[i], saved[i])) return false;
+      shorten(edges[i]);
+    }
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const double l = polyline_length(net_.edges[edges[i]].polyline);
+      if (l < min_edge_ && l < polyline_length(saved[i])) return false;
+    }
+    return true;
+  }
+
   bool restore_layout(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
@@ -195,14 +203,7 @@ class KnotRelaxer {
       for (int a = 0; a < 8; ++a) {
         const Vec3 moved = place_knot(knot + size * (std::cos(a * M_PI / 4) * x + std::sin(a * M_PI / 4) * y), on_surface);
         if (segment_crosses_object(dist_, knot, moved)) continue;
-        net_.nodes[k] = moved;
-        bool ok = true;
-        for (size_t i = 0; i < edges.size() && ok; ++i)
-          if ((ok = drag_edge(edges[i], saved[i]))) shorten(edges[i]);
-        for (size_t i = 0; i < edges.size() && ok; ++i) {
-          const double l = polyline_length(net_.edges[edges[i]].polyline);
-          ok = l >= min_edge_ || l >= polyline_length(saved[i]);
-        }
+        const bool ok = place_knot_and_ropes(k, moved, edges, saved);
         const double longer = edges_length(edges) - edges_before;
         if (ok && longer < best && total_length_ + longer <= length_limit_ && layout_kept(k) && layouts_kept_around(k) &&
             meetings(edges) <= meetings_before) {
