@@ -37,6 +37,28 @@ std::vector<std::vector<HalfEdgeRef>> incident_halfedges(const RopeGraph& graph)
   return incident;
 }
 
+int rotation_faces(const RopeGraph& graph) {
+  // Position of each half-edge in its knot's rotation.
+  std::vector<std::array<int, 2>> slot(graph.edges.size(), {-1, -1});
+  for (int k = 0; k < static_cast<int>(graph.rotation.size()); ++k)
+    for (int i = 0; i < 4; ++i) slot[graph.rotation[k][i].edge][graph.rotation[k][i].end] = i;
+  std::vector<std::array<char, 2>> walked(graph.edges.size(), {0, 0});
+  int faces = 0;
+  for (int e = 0; e < graph.num_edges(); ++e)
+    for (int end = 0; end < 2; ++end) {
+      if (walked[e][end]) continue;
+      ++faces;
+      HalfEdgeRef h{e, end};
+      while (!walked[h.edge][h.end]) {
+        walked[h.edge][h.end] = 1;
+        // Along the edge to its other knot, then on to the next half-edge there.
+        const int far_end = 1 - h.end, knot = graph.edges[h.edge].ends[far_end];
+        h = graph.rotation[knot][(slot[h.edge][far_end] + 1) % 4];
+      }
+    }
+  return faces;
+}
+
 int connected_components(const RopeGraph& graph) {
   UnionFind sets(graph.num_nodes());
   for (const RopeEdge& e : graph.edges) {

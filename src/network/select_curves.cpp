@@ -580,6 +580,10 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   if (result.graph.num_nodes() == 0) throw NoNetError("the selected net has no knot");
   if (connected_components(result.graph) != 1) throw NoNetError("internal: the rope graph is not connected");
   st.length_unit = result.graph.total_length();
+  // The surface is closed (intake), so its Euler characteristic is V − F/2.
+  const int surface_chi = mesh.num_vertices() - mesh.num_faces() / 2;
+  const RopeGraph& g = result.graph;
+  st.unknotted_crossings = std::max(0, (surface_chi - (g.num_nodes() - g.num_edges() + rotation_faces(g))) / 2);
   return result;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "report/great_circles.h"
 #include "ropenet/core/frame.h"
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/mesh.h"
@@ -105,6 +106,16 @@ TEST(RopeGraph, ComponentsAndIncidence) {
   EXPECT_EQ(std::string(edge_kind_name(EdgeKind::kKeyLoop)), "key_loop");
   EXPECT_EQ(parse_edge_kind("ending"), EdgeKind::kEnding);
   EXPECT_FALSE(parse_edge_kind("rope").has_value());
+}
+
+// Two great circles crossing at the poles: V − E + F = 2 − 4 + 4, the sphere's. Drawn with the
+// two ropes at one pole swapped (a crossing there without a knot), the rotation describes a
+// torus instead: two faces fewer.
+TEST(RopeGraph, RotationFacesGiveTheEulerCharacteristic) {
+  RopeGraph g = testing::great_circle_result().net.value();
+  EXPECT_EQ(rotation_faces(g), 4);
+  std::swap(g.rotation[0][1], g.rotation[0][3]);
+  EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), 0);
 }
 
 }  // namespace

@@ -170,6 +170,20 @@ TEST(Select, EndingLoopCapsGiveDegreeFour) {
   EXPECT_EQ(s.sel.graph.rotation.size(), s.sel.graph.nodes.size());
 }
 
+// The count of ropes crossing without a knot, from the Euler characteristic of the embedding
+// the rotation describes: none on the primitives, and on the torus model the crossings of the
+// chords that join curves to their ports (found by segment distances; docs/design-notes.md).
+TEST(Select, UnknottedCrossingsAreCountedFromTheEulerCharacteristic) {
+  for (const char* shape : {"shape:sphere", "shape:capsule"}) {
+    const Selected s = select_on(shape);
+    const RopeGraph& g = s.sel.graph;
+    EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), 2) << shape;
+    EXPECT_EQ(s.sel.stats.unknotted_crossings, 0) << shape;
+  }
+  const Selected torus = select_on(testing::mesh_path("torus.obj"));
+  EXPECT_GT(torus.sel.stats.unknotted_crossings, 0) << "its chords cross unseen (to be fixed in the network stage)";
+}
+
 TEST(Select, SameInputSameGraph) {
   const Selected a = select_on("shape:table"), b = select_on("shape:table");
   ASSERT_EQ(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());

@@ -57,5 +57,10 @@ struct RopeGraph {
 std::vector<std::vector<HalfEdgeRef>> incident_halfedges(const RopeGraph& graph);
 /// Number of connected components of the knot graph (0 for an empty graph).
 int connected_components(const RopeGraph& graph);
+/// Faces of the embedding the rotation system describes (walks that turn to the next half-edge
+/// counter-clockwise at every knot). For a connected net drawn on a closed surface without
+/// crossings, V − E + faces is the surface's Euler characteristic; every pair of ropes crossing
+/// without a knot lowers it by two. Requires the rotation.
+int rotation_faces(const RopeGraph& graph);
 
 }  // namespace ropenet

@@ -48,6 +48,10 @@ struct SelectStats {
   int paired_caps = 0;       ///< ending loops too narrow for a knot, closed by paired paths
   int loops_left_out = 0;    ///< key loops that could not take part (see relaxations)
   double length_unit = 0;  ///< rope length before tightening, unit frame
+  /// Places where two ropes cross without a knot, from the Euler characteristic of the
+  /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
+  /// is the embedding the rotation describes).
+  int unknotted_crossings = 0;
 };
 
 struct SelectResult {
