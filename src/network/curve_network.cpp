@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <unordered_map>
 
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/knot_geometry.h"
@@ -85,8 +87,11 @@ double arc_on_polyline(const Polyline& line, const std::vector<double>& arc, con
 // The curve's polyline with its ends moved onto the ports: points within `reach` of a port
 // are dropped and the port joined to the rest by a chord laid back onto the surface. Empty if
 // a chord still passes through the object (a thin part): that candidate is given up.
+struct PortChords {
+  int head = 0, tail = 0;  ///< points of the polyline on the chord at its start, at its end
+};
 Polyline attach_to_ports(const Polyline& line, const Vec3& start, const Vec3& end, double reach,
-                         const TriangleTree& tree, double step) {
+                         const TriangleTree& tree, double step, PortChords& chords) {
   size_t first = 0, last = line.size() - 1;
   while (first + 1 < last && (line[first] - start).norm() < reach) ++first;
   while (last > first + 1 && (line[last] - end).norm() < reach) --last;
@@ -98,7 +103,99 @@ Polyline attach_to_ports(const Polyline& line, const Vec3& start, const Vec3& en
   Polyline out = head;
   out.insert(out.end(), line.begin() + first + 1, line.begin() + last);
   out.insert(out.end(), tail.begin(), tail.end());
+  chords = {static_cast<int>(head.size()), static_cast<int>(tail.size())};
   return out;
+}
+
+// Whether segments [p0, p1] and [q0, q1], seen along `normal`, cross properly (not merely touch).
+bool cross_seen_along(const Vec3& normal, const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const auto orient = [&](const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a).dot(normal); };
+  const double d1 = orient(q0, q1, p0), d2 = orient(q0, q1, p1), d3 = orient(p0, p1, q0), d4 = orient(p0, p1, q1);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// How often the chord `points[0 .. count)` (starting at the port at arc `port_arc` of `loop`)
+// properly crosses that loop within `window` of the port, the port itself not counted.
+int own_loop_crossings(const Polyline& points, int count, const SurfaceCurve& loop, const std::vector<double>& arc,
+                       double port_arc, double window, const TriangleTree& tree, double near, double margin) {
+  const double length = arc.back();
+  int crossings = 0;
+  for (int s = 0; s + 1 < static_cast<int>(loop.points.size()); ++s) {
+    const double mid = 0.5 * (arc[s] + arc[s + 1]);
+    if (circular_distance(mid, port_arc, length) > window + 0.5 * (arc[s + 1] - arc[s])) continue;
+    for (int k = 0; k + 1 < count; ++k) {
+      const SegmentApproach ap = segment_approach(points[k], points[k + 1], loop.points[s], loop.points[s + 1]);
+      if (ap.distance > near) continue;
+      const Vec3 at = points[k] + ap.s * (points[k + 1] - points[k]);
+      if ((at - points[0]).norm() < margin) continue;
+      crossings += cross_seen_along(outward_normal(tree, at, near), points[k], points[k + 1], loop.points[s],
+                                    loop.points[s + 1]);
+    }
+  }
+  return crossings;
+}
+
+// Crossings the face-by-face search cannot see: those of the chords joining curves to their
+// ports (laid on the surface point by point, so their segments lie in no face) with any other
+// curve. A pair of segments, at least one of them on a chord, crosses when it comes within
+// `near` and, seen along the surface normal there, the two cross. (segment, segment, at)
+// per crossing. `lines` without chords (loops) are only crossed.
+struct ChordCrossing {
+  int a, sa, b, sb;
+  double s, t;  ///< parameters on the two segments
+};
+std::vector<ChordCrossing> chord_crossings(const std::vector<const Polyline*>& lines,
+                                           const std::vector<PortChords>& chords, const TriangleTree& tree,
+                                           double near) {
+  const auto on_chord = [&](int c, int seg) {
+    const int n = static_cast<int>(lines[c]->size());
+    return seg < chords[c].head - 1 || seg >= n - chords[c].tail;
+  };
+  // Every segment in the grid cells its box overlaps.
+  const double cell = std::max(4 * near, 1e-12);
+  const auto key = [&](const Eigen::Vector3i& i) {
+    return (int64_t(i.x()) * 73856093) ^ (int64_t(i.y()) * 19349663) ^ (int64_t(i.z()) * 83492791);
+  };
+  const auto cells_of = [&](const Vec3& p, const Vec3& q, auto visit) {
+    const Eigen::Vector3i lo = ((p.cwiseMin(q).array() - near) / cell).floor().cast<int>();
+    const Eigen::Vector3i hi = ((p.cwiseMax(q).array() + near) / cell).floor().cast<int>();
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) visit(key({x, y, z}));
+  };
+  std::unordered_map<int64_t, std::vector<std::pair<int, int>>> grid;
+  for (int c = 0; c < static_cast<int>(lines.size()); ++c) {
+    const Polyline& line = *lines[c];
+    for (int s = 0; s + 1 < static_cast<int>(line.size()); ++s)
+      cells_of(line[s], line[s + 1], [&](int64_t k) { grid[k].push_back({c, s}); });
+  }
+  std::vector<ChordCrossing> found;
+  std::set<std::array<int, 4>> tested;
+  for (int a = 0; a < static_cast<int>(lines.size()); ++a) {
+    const Polyline& la = *lines[a];
+    for (int sa = 0; sa + 1 < static_cast<int>(la.size()); ++sa) {
+      if (!on_chord(a, sa)) continue;
+      cells_of(la[sa], la[sa + 1], [&](int64_t k) {
+        const auto it = grid.find(k);
+        if (it == grid.end()) return;
+        for (const auto& [b, sb] : it->second) {
+          if (b == a) continue;
+          // A pair of chord segments is met from both sides: test it once.
+          const std::array<int, 4> id = on_chord(b, sb) && b < a ? std::array<int, 4>{b, sb, a, sa}
+                                                                  : std::array<int, 4>{a, sa, b, sb};
+          if (!tested.insert(id).second) continue;
+          const Polyline& lb = *lines[b];
+          const SegmentApproach ap = segment_approach(la[sa], la[sa + 1], lb[sb], lb[sb + 1]);
+          if (ap.distance > near) continue;
+          const Vec3 at = la[sa] + ap.s * (la[sa + 1] - la[sa]);
+          const Vec3 normal = outward_normal(tree, at, near);
+          if (cross_seen_along(normal, la[sa], la[sa + 1], lb[sb], lb[sb + 1]))
+            found.push_back({a, sa, b, sb, ap.s, ap.t});
+        }
+      });
+    }
+  }
+  return found;
 }
 
 // Whether the polyline leaves the loop point at `arc` at more than 30° to the loop's tangent,
@@ -186,6 +283,7 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
   };
 
   std::vector<const SurfaceCurve*> candidate_curves;
+  std::vector<PortChords> chords;  // per candidate
   for (int i = 0; i < static_cast<int>(trace.curves.size()); ++i) {
     const AssistantCurve& c = trace.curves[i];
     if (!active[c.from.loop] || !active[c.to.loop]) continue;
@@ -206,14 +304,39 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
     const Vec3 start = net.port_points[c.from.loop][start_port], end = net.port_points[c.to.loop][end_port];
     // Points this close to a port are replaced by a chord to it (less on short curves between
     // nearby loops, which must keep a middle).
-    const double reach = std::min(edge * port_stride, 0.25 * c.curve.length());
-    cand.polyline = attach_to_ports(c.curve.points, start, end, reach, tree, 0.25 * edge);
-    if (cand.polyline.size() < 2) continue;
-    // A curve must leave and reach its loop across it; one that runs along the loop at a port
-    // would leave the knot in the loop's own direction.
-    if (!crosses_loop_at(cand.polyline, loops[c.from.loop].curve, arcs[c.from.loop], net.port_arcs[c.from.loop][start_port]) ||
-        !crosses_loop_at(reversed(cand.polyline), loops[c.to.loop].curve, arcs[c.to.loop], ports[end_port]))
-      continue;
+    // A curve must leave and reach its loop across it (one that runs along the loop at a port
+    // would leave the knot in the loop's own direction), and a chord that cuts once across a
+    // bend of its own loop leaves the knot on the wrong side: then shorter chords are tried,
+    // and if none will do the candidate is marked (the program takes it only as a relaxation).
+    const double full_reach = std::min(edge * port_stride, 0.25 * c.curve.length());
+    const double start_arc = net.port_arcs[c.from.loop][start_port], end_arc = ports[end_port];
+    PortChords cand_chords, fallback_chords;
+    Polyline fallback;  // the first that leaves its loops across them, on the wrong side or not
+    bool attached = false;
+    for (double shrink : {1.0, 0.5, 0.25}) {
+      const double reach = shrink * full_reach;
+      cand.polyline = attach_to_ports(c.curve.points, start, end, reach, tree, 0.25 * edge, cand_chords);
+      if (cand.polyline.size() < 2) break;  // a chord through a thin part: given up
+      if (!crosses_loop_at(cand.polyline, loops[c.from.loop].curve, arcs[c.from.loop], start_arc) ||
+          !crosses_loop_at(reversed(cand.polyline), loops[c.to.loop].curve, arcs[c.to.loop], end_arc))
+        continue;
+      if (fallback.empty()) fallback = cand.polyline, fallback_chords = cand_chords;
+      const double window = reach + 2 * edge, near = 0.05 * edge, margin = 1e-6 * scale;
+      const Polyline tail_from_port = reversed(cand.polyline);
+      if (own_loop_crossings(cand.polyline, cand_chords.head, loops[c.from.loop].curve, arcs[c.from.loop], start_arc,
+                             window, tree, near, margin) % 2 ||
+          own_loop_crossings(tail_from_port, cand_chords.tail, loops[c.to.loop].curve, arcs[c.to.loop], end_arc, window,
+                             tree, near, margin) % 2)
+        continue;
+      attached = true;
+      break;
+    }
+    if (!attached) {
+      if (fallback.empty()) continue;
+      cand.polyline = std::move(fallback);
+      cand_chords = fallback_chords;
+      cand.wrong_side_chord = true;
+    }
     cand.start_node = node_at(c.from.loop, start_port);
     cand.end_node = node_at(c.to.loop, end_port);
     if (cand.start_node == cand.end_node && c.from.side == c.to.side) continue;  // a dead loop
@@ -227,12 +350,75 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
     cand.length = cand.arc.back();
     net.candidates.push_back(std::move(cand));
     candidate_curves.push_back(&c.curve);
+    chords.push_back(cand_chords);
+  }
+
+  // A chord that crosses another key loop would pass a rope through it without a knot: such a
+  // candidate is given up.
+  {
+    std::vector<const Polyline*> lines;
+    std::vector<PortChords> line_chords = chords;
+    std::vector<int> line_loop;  // per line after the candidates: its loop
+    for (const Candidate& cd : net.candidates) lines.push_back(&cd.polyline);
+    for (int l = 0; l < nl; ++l)
+      if (active[l]) lines.push_back(&loops[l].curve.points), line_chords.push_back({}), line_loop.push_back(l);
+    const int nc = static_cast<int>(net.candidates.size());
+    std::vector<char> crossing_a_loop(nc, 0);
+    const double margin = 1e-6 * scale;
+    for (const ChordCrossing& x : chord_crossings(lines, line_chords, tree, 0.05 * edge)) {
+      if (x.b < nc) continue;
+      const Candidate& cd = net.candidates[x.a];
+      const double at = cd.arc[x.sa] + x.s * (cd.arc[x.sa + 1] - cd.arc[x.sa]);
+      if (at <= margin || at >= cd.length - margin) continue;  // at its own port
+      // Its own loop was checked when the chord was laid (an even number of crossings is a
+      // bend cut across and back).
+      const bool head = x.sa < chords[x.a].head - 1;
+      if (line_loop[x.b - nc] != (head ? cd.start_loop : cd.end_loop)) crossing_a_loop[x.a] = 1;
+    }
+    size_t kept = 0;
+    for (int c = 0; c < nc; ++c)
+      if (!crossing_a_loop[c]) {
+        if (int(kept) != c) net.candidates[kept] = std::move(net.candidates[c]);
+        candidate_curves[kept] = candidate_curves[c];
+        chords[kept] = chords[c];
+        ++kept;
+      }
+    net.candidates.resize(kept);
+    candidate_curves.resize(kept);
+    chords.resize(kept);
   }
 
   // Crossings between candidates, found face by face.
   const CurveFaceIndex index(mesh, adj, candidate_curves);
   const double tol = 1e-10 * scale, end_margin = 1e-6 * scale;
   std::map<std::pair<int, int>, std::vector<std::array<double, 2>>> seen;
+  // A crossing of candidates a and b at arc positions at_a, at_b (point `at`, directions da, db
+  // there), unless it is where they end or already known.
+  const auto add_crossing = [&](int a, int b, double at_a, double at_b, const Vec3& at, const Vec3& da,
+                                const Vec3& db) {
+    if (a > b) std::swap(a, b), std::swap(at_a, at_b);
+    const auto& arc_a = net.candidates[a].arc;
+    const auto& arc_b = net.candidates[b].arc;
+    if (at_a < end_margin || at_b < end_margin || at_a > arc_a.back() - end_margin ||
+        at_b > arc_b.back() - end_margin)
+      return;  // curves sharing a port, or meeting where they end: not a crossing
+    auto& known = seen[{a, b}];
+    const bool duplicate = std::any_of(known.begin(), known.end(), [&](const std::array<double, 2>& k) {
+      return std::abs(k[0] - at_a) < end_margin && std::abs(k[1] - at_b) < end_margin;
+    });
+    if (duplicate) return;
+    known.push_back({at_a, at_b});
+    Crossing x;
+    x.curve = {a, b};
+    x.at = {at_a, at_b};
+    x.angle = std::acos(std::clamp(std::abs(da.normalized().dot(db.normalized())), 0.0, 1.0));
+    Node node;
+    node.kind = NodeKind::kCurveCrossing;
+    node.position = at;
+    x.node = static_cast<int>(net.nodes.size());
+    net.nodes.push_back(node);
+    net.crossings.push_back(x);
+  };
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const auto& entries = index.in_face(f);
     for (size_t i = 0; i < entries.size(); ++i)
@@ -252,30 +438,17 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
         const double at_a = arc_on_polyline(net.candidates[a].polyline, net.candidates[a].arc, at, gap_a);
         const double at_b = arc_on_polyline(net.candidates[b].polyline, net.candidates[b].arc, at, gap_b);
         if (gap_a > 1e-9 * scale || gap_b > 1e-9 * scale) continue;
-        const auto& arc_a = net.candidates[a].arc;
-        const auto& arc_b = net.candidates[b].arc;
-        if (at_a < end_margin || at_b < end_margin || at_a > arc_a.back() - end_margin ||
-            at_b > arc_b.back() - end_margin)
-          continue;  // curves sharing a port, or meeting where they end: not a crossing
-        auto& known = seen[{a, b}];
-        const bool duplicate = std::any_of(known.begin(), known.end(), [&](const std::array<double, 2>& k) {
-          return std::abs(k[0] - at_a) < end_margin && std::abs(k[1] - at_b) < end_margin;
-        });
-        if (duplicate) continue;
-        known.push_back({at_a, at_b});
-        const Vec3 da = (ca.points[sa + 1] - ca.points[sa]).normalized();
-        const Vec3 db = (cb.points[sb + 1] - cb.points[sb]).normalized();
-        Crossing x;
-        x.curve = {a, b};
-        x.at = {at_a, at_b};
-        x.angle = std::acos(std::clamp(std::abs(da.dot(db)), 0.0, 1.0));
-        Node node;
-        node.kind = NodeKind::kCurveCrossing;
-        node.position = at;
-        x.node = static_cast<int>(net.nodes.size());
-        net.nodes.push_back(node);
-        net.crossings.push_back(x);
+        add_crossing(a, b, at_a, at_b, at, ca.points[sa + 1] - ca.points[sa], cb.points[sb + 1] - cb.points[sb]);
       }
+  }
+  std::vector<const Polyline*> lines;
+  for (const Candidate& cd : net.candidates) lines.push_back(&cd.polyline);
+  for (const ChordCrossing& x : chord_crossings(lines, chords, tree, 0.05 * edge)) {
+    const Candidate &ca = net.candidates[x.a], &cb = net.candidates[x.b];
+    const Vec3 da = ca.polyline[x.sa + 1] - ca.polyline[x.sa], db = cb.polyline[x.sb + 1] - cb.polyline[x.sb];
+    const double at_a = ca.arc[x.sa] + x.s * (ca.arc[x.sa + 1] - ca.arc[x.sa]);
+    const double at_b = cb.arc[x.sb] + x.t * (cb.arc[x.sb + 1] - cb.arc[x.sb]);
+    add_crossing(x.a, x.b, at_a, at_b, ca.polyline[x.sa] + x.s * da, da, db);
   }
   return net;
 }

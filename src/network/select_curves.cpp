@@ -23,6 +23,7 @@ namespace {
 using namespace network_detail;
 
 struct Relax {
+  bool wrong_side_chords = false;  // curves whose port chord cuts across its loop allowed
   bool angles = true;    // eq. (8) on
   bool clusters = true;  // eq. (9) on
   int k1 = 2;            // eq. (7) lower bound
@@ -87,8 +88,8 @@ Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& 
   p.maximize = true;
   p.time_limit_s = opt.time_limit_s;
   for (const Candidate& c : net.candidates)
-    p.add_variable({0, 1, opt.minimize_length ? -c.length : c.length, true,
-                    "curve" + std::to_string(c.trace_index)});  // eq. (2)
+    p.add_variable({0, c.wrong_side_chord && !relax.wrong_side_chords ? 0.0 : 1.0,
+                    opt.minimize_length ? -c.length : c.length, true, "curve" + std::to_string(c.trace_index)});  // eq. (2)
   m.curve_vars = static_cast<int>(net.candidates.size());
 
   // Coefficients per node and side: a curve with both ends at one node counts twice.
@@ -457,6 +458,7 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
                                   const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
                                   SelectStats& st, SelectionFailure& failure) {
   const std::vector<std::pair<std::string, void (*)(Relax&)>> ladder = {
+      {"allowed curves whose port chord cuts across its loop", [](Relax& r) { r.wrong_side_chords = true; }},
       {"dropped the angle constraints (8)", [](Relax& r) { r.angles = false; }},
       {"dropped the clustering constraints (9)", [](Relax& r) { r.clusters = false; }},
       {"allowed ending loops with 2 curves (k1 = 1)", [](Relax& r) { r.k1 = 1; }},

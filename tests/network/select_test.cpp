@@ -170,18 +170,18 @@ TEST(Select, EndingLoopCapsGiveDegreeFour) {
   EXPECT_EQ(s.sel.graph.rotation.size(), s.sel.graph.nodes.size());
 }
 
-// The count of ropes crossing without a knot, from the Euler characteristic of the embedding
-// the rotation describes: none on the primitives, and on the torus model the crossings of the
-// chords that join curves to their ports (found by segment distances; docs/design-notes.md).
-TEST(Select, UnknottedCrossingsAreCountedFromTheEulerCharacteristic) {
-  for (const char* shape : {"shape:sphere", "shape:capsule"}) {
-    const Selected s = select_on(shape);
+// Every crossing of two ropes is a knot: the embedding the rotation describes has the
+// surface's Euler characteristic. The chords joining curves to their ports once crossed other
+// curves unseen: 7 and 8 unknotted crossings on the two tori, 8 on 3holes.
+TEST(Select, EveryCrossingOfTwoRopesIsAKnot) {
+  for (const std::string input : {std::string("shape:torus"), std::string("shape:sphere"), testing::mesh_path("torus.obj"),
+                                   testing::mesh_path("3holes.off")}) {
+    const Selected s = select_on(input);
     const RopeGraph& g = s.sel.graph;
-    EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), 2) << shape;
-    EXPECT_EQ(s.sel.stats.unknotted_crossings, 0) << shape;
+    const int surface_chi = s.mesh.num_vertices() - s.mesh.num_faces() / 2;
+    EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), surface_chi) << input;
+    EXPECT_EQ(s.sel.stats.unknotted_crossings, 0) << input;
   }
-  const Selected torus = select_on(testing::mesh_path("torus.obj"));
-  EXPECT_GT(torus.sel.stats.unknotted_crossings, 0) << "its chords cross unseen (to be fixed in the network stage)";
 }
 
 TEST(Select, SameInputSameGraph) {

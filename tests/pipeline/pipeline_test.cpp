@@ -73,14 +73,15 @@ class LastFacts : public Progress {
   std::string notes;
 };
 
-// Spot at 100 kg: its best plan is just over the limit (about 1.01 λ); the reinforced net does
-// not tighten, so the first net is kept — and the facts the log ends with are that net's.
+// The built-in torus at 420 kg: its best plan is just over the limit (about 1.05 λ); the
+// reinforced net's is no better (about 1.10 λ), so the first net is kept — and the facts the log
+// ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
-  opt.mass_kg = 100;
+  opt.mass_kg = 420;
   opt.stop_after = Stage::kHoist;
   LastFacts facts;
-  const RunResult r = run_pipeline(load_input(std::string(ROPENET_MESH_DIR) + "/spot.obj"), "spot", opt, &facts);
+  const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
   EXPECT_NE(facts.notes.find("reinforcement round 1:"), std::string::npos) << facts.notes;  // one was tried

@@ -168,7 +168,7 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
 // The objects whose nets balance today (docs/benchmarks.md lists the others and why not).
 TEST(Tighten, BalancedNetsPassValidate) {
   const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
-                                           testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
+                                           "shape:mug", testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
                                            testing::mesh_path("torus.obj"),
                                            // Touching knots, judged as one by the stage and by validate:
                                            testing::mesh_path("hammer.obj")};

@@ -31,6 +31,10 @@ struct Candidate {
   int start_side = 0, end_side = 0;  ///< sides of their loops the curve lies on at each end
   int start_loop = -1, end_loop = -1;
   double length = 0;
+  /// A chord joining it to a port cuts once across that port's loop (a bend of the loop beside
+  /// the port), so the rope leaves the knot on the wrong side of the loop for a short way. Kept
+  /// out of the program unless nothing else is feasible.
+  bool wrong_side_chord = false;
 };
 
 /// A crossing between two candidates, at arc positions along each.
