@@ -152,7 +152,8 @@ std::vector<ChordCrossing> chord_crossings(const std::vector<const Polyline*>& l
     return seg < chords[c].head - 1 || seg >= n - chords[c].tail;
   };
   // Every segment in the grid cells its box overlaps.
-  const double cell = std::max(4 * near, 1e-12);
+  // Cells of about a mesh edge (near is 0.05 edge): a segment falls into a few.
+  const double cell = std::max(20 * near, 1e-12);
   const auto key = [&](const Eigen::Vector3i& i) {
     return (int64_t(i.x()) * 73856093) ^ (int64_t(i.y()) * 19349663) ^ (int64_t(i.z()) * 83492791);
   };
@@ -170,7 +171,11 @@ std::vector<ChordCrossing> chord_crossings(const std::vector<const Polyline*>& l
       cells_of(line[s], line[s + 1], [&](int64_t k) { grid[k].push_back({c, s}); });
   }
   std::vector<ChordCrossing> found;
-  std::set<std::array<int, 4>> tested;
+  std::set<std::array<int, 4>> reported;  // a pair spanning several cells is met in each
+  const auto boxes_apart = [near](const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+    return ((p0.cwiseMin(p1).array() - near) > q0.cwiseMax(q1).array()).any() ||
+           ((q0.cwiseMin(q1).array() - near) > p0.cwiseMax(p1).array()).any();
+  };
   for (int a = 0; a < static_cast<int>(lines.size()); ++a) {
     const Polyline& la = *lines[a];
     for (int sa = 0; sa + 1 < static_cast<int>(la.size()); ++sa) {
@@ -179,17 +184,15 @@ std::vector<ChordCrossing> chord_crossings(const std::vector<const Polyline*>& l
         const auto it = grid.find(k);
         if (it == grid.end()) return;
         for (const auto& [b, sb] : it->second) {
-          if (b == a) continue;
-          // A pair of chord segments is met from both sides: test it once.
-          const std::array<int, 4> id = on_chord(b, sb) && b < a ? std::array<int, 4>{b, sb, a, sa}
-                                                                  : std::array<int, 4>{a, sa, b, sb};
-          if (!tested.insert(id).second) continue;
+          // A pair of chord segments is met from both lines: taken from the lower one only.
+          if (b == a || (b < a && on_chord(b, sb))) continue;
           const Polyline& lb = *lines[b];
+          if (boxes_apart(la[sa], la[sa + 1], lb[sb], lb[sb + 1])) continue;
           const SegmentApproach ap = segment_approach(la[sa], la[sa + 1], lb[sb], lb[sb + 1]);
           if (ap.distance > near) continue;
           const Vec3 at = la[sa] + ap.s * (la[sa + 1] - la[sa]);
-          const Vec3 normal = outward_normal(tree, at, near);
-          if (cross_seen_along(normal, la[sa], la[sa + 1], lb[sb], lb[sb + 1]))
+          if (cross_seen_along(outward_normal(tree, at, near), la[sa], la[sa + 1], lb[sb], lb[sb + 1]) &&
+              reported.insert({a, sa, b, sb}).second)
             found.push_back({a, sa, b, sb, ap.s, ap.t});
         }
       });
