@@ -138,8 +138,8 @@ int own_loop_crossings(const Polyline& points, int count, const SurfaceCurve& lo
 // Crossings the face-by-face search cannot see: those of the chords joining curves to their
 // ports (laid on the surface point by point, so their segments lie in no face) with any other
 // curve. A pair of segments, at least one of them on a chord, crosses when it comes within
-// `near` and, seen along the surface normal there, the two cross. (segment, segment, at)
-// per crossing. `lines` without chords (loops) are only crossed.
+// `near` and, seen along the surface normal there, the two cross. `lines` without chords
+// (loops) are only crossed.
 struct ChordCrossing {
   int a, sa, b, sb;
   double s, t;  ///< parameters on the two segments
@@ -151,8 +151,8 @@ std::vector<ChordCrossing> chord_crossings(const std::vector<const Polyline*>& l
     const int n = static_cast<int>(lines[c]->size());
     return seg < chords[c].head - 1 || seg >= n - chords[c].tail;
   };
-  // Every segment in the grid cells its box overlaps.
-  // Cells of about a mesh edge (near is 0.05 edge): a segment falls into a few.
+  // Every segment in the grid cells its box overlaps: cells of about a mesh edge (near is
+  // 0.05 edge), so a segment falls into a few.
   const double cell = std::max(20 * near, 1e-12);
   const auto key = [&](const Eigen::Vector3i& i) {
     return (int64_t(i.x()) * 73856093) ^ (int64_t(i.y()) * 19349663) ^ (int64_t(i.z()) * 83492791);
