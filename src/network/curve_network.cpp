@@ -356,8 +356,10 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
     chords.push_back(cand_chords);
   }
 
-  // A chord that crosses another key loop would pass a rope through it without a knot: such a
-  // candidate is given up.
+  // One search over the chords, against the candidates and the active loops (the loops come
+  // after the candidates in `lines`).
+  const double chord_near = 0.05 * edge;
+  std::vector<ChordCrossing> with_chords;
   {
     std::vector<const Polyline*> lines;
     std::vector<PortChords> line_chords = chords;
@@ -366,9 +368,12 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
     for (int l = 0; l < nl; ++l)
       if (active[l]) lines.push_back(&loops[l].curve.points), line_chords.push_back({}), line_loop.push_back(l);
     const int nc = static_cast<int>(net.candidates.size());
+    // A chord that crosses another key loop would pass a rope through it without a knot: such
+    // a candidate is given up.
     std::vector<char> crossing_a_loop(nc, 0);
     const double margin = 1e-6 * scale;
-    for (const ChordCrossing& x : chord_crossings(lines, line_chords, tree, 0.05 * edge)) {
+    const std::vector<ChordCrossing> found = chord_crossings(lines, line_chords, tree, chord_near);
+    for (const ChordCrossing& x : found) {
       if (x.b < nc) continue;
       const Candidate& cd = net.candidates[x.a];
       const double at = cd.arc[x.sa] + x.s * (cd.arc[x.sa + 1] - cd.arc[x.sa]);
@@ -378,17 +383,25 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
       const bool head = x.sa < chords[x.a].head - 1;
       if (line_loop[x.b - nc] != (head ? cd.start_loop : cd.end_loop)) crossing_a_loop[x.a] = 1;
     }
-    size_t kept = 0;
+    std::vector<int> renumbered(nc, -1);
+    int kept = 0;
     for (int c = 0; c < nc; ++c)
       if (!crossing_a_loop[c]) {
-        if (int(kept) != c) net.candidates[kept] = std::move(net.candidates[c]);
+        if (kept != c) net.candidates[kept] = std::move(net.candidates[c]);
         candidate_curves[kept] = candidate_curves[c];
         chords[kept] = chords[c];
-        ++kept;
+        renumbered[c] = kept++;
       }
     net.candidates.resize(kept);
     candidate_curves.resize(kept);
     chords.resize(kept);
+    // Crossings of two kept candidates, in the new numbering.
+    for (ChordCrossing x : found)
+      if (x.b < nc && renumbered[x.a] >= 0 && renumbered[x.b] >= 0) {
+        x.a = renumbered[x.a];
+        x.b = renumbered[x.b];
+        with_chords.push_back(x);
+      }
   }
 
   // Crossings between candidates, found face by face.
@@ -444,9 +457,7 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
         add_crossing(a, b, at_a, at_b, at, ca.points[sa + 1] - ca.points[sa], cb.points[sb + 1] - cb.points[sb]);
       }
   }
-  std::vector<const Polyline*> lines;
-  for (const Candidate& cd : net.candidates) lines.push_back(&cd.polyline);
-  for (const ChordCrossing& x : chord_crossings(lines, chords, tree, 0.05 * edge)) {
+  for (const ChordCrossing& x : with_chords) {
     const Candidate &ca = net.candidates[x.a], &cb = net.candidates[x.b];
     const Vec3 da = ca.polyline[x.sa + 1] - ca.polyline[x.sa], db = cb.polyline[x.sb + 1] - cb.polyline[x.sb];
     const double at_a = ca.arc[x.sa] + x.s * (ca.arc[x.sa + 1] - ca.arc[x.sa]);
