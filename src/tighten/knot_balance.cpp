@@ -56,43 +56,51 @@ Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
   return f;
 }
 
-TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
-  TiedBalance best;
-  best.tensions.assign(k.directions.size(), 1.0);
-  const std::vector<Vec3> pushes = push_directions(k);
-  double current = residual_of(k, pushes, best.tensions, friction);
-  // The residual is convex in each tension: a ternary search per coordinate, a few cycles.
-  for (int cycle = 0; cycle < 8 && current > 1e-12 && ratio < 1; ++cycle) {
-    for (size_t i = 0; i < best.tensions.size(); ++i) {
+// The tensions in [ratio, 1] that balance the knot best against one push direction. The residual
+// is convex in each tension for a fixed push: a ternary search per coordinate, a few cycles.
+std::vector<double> best_tensions(const KnotForces& k, const std::vector<Vec3>& push, double friction, double ratio,
+                                  double& residual) {
+  std::vector<double> best(k.directions.size(), 1.0);
+  residual = residual_of(k, push, best, friction);
+  for (int cycle = 0; cycle < 8 && residual > 1e-12 && ratio < 1; ++cycle) {
+    for (size_t i = 0; i < best.size(); ++i) {
       double lo = ratio, hi = 1;
-      std::vector<double> t = best.tensions;
+      std::vector<double> t = best;
       for (int it = 0; it < 40; ++it) {
         const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
         t[i] = a;
-        const double ra = residual_of(k, pushes, t, friction);
+        const double ra = residual_of(k, push, t, friction);
         t[i] = b;
-        const double rb = residual_of(k, pushes, t, friction);
+        const double rb = residual_of(k, push, t, friction);
         (ra <= rb ? hi : lo) = ra <= rb ? b : a;
       }
       t[i] = 0.5 * (lo + hi);
-      const double r = residual_of(k, pushes, t, friction);
-      if (r < current) {
-        current = r;
-        best.tensions = t;
+      const double r = residual_of(k, push, t, friction);
+      if (r < residual) {
+        residual = r;
+        best = t;
       }
     }
   }
-  best.residual = current;
-  best.force = net_force(k, best.tensions);
-  best.push = k.normal;
-  double least = 1e300;
-  for (const Vec3& n : pushes) {
-    const double r = balance_residual(best.force, n, k.in_contact, friction);
-    if (r < least - 1e-15) {
-      least = r;
+  return best;
+}
+
+TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
+  // The least residual over several push directions is not convex: descend against each one
+  // alone (started together, the descent stayed in one direction's basin: a knot balanced at
+  // ratio 0.25 could come out unbalanced at 0).
+  TiedBalance best;
+  best.residual = 1e300;
+  for (const Vec3& n : push_directions(k)) {
+    double r = 0;
+    std::vector<double> t = best_tensions(k, {n}, friction, ratio, r);
+    if (r < best.residual) {
+      best.residual = r;
+      best.tensions = std::move(t);
       best.push = n;
     }
   }
+  best.force = net_force(k, best.tensions);
   return best;
 }
 

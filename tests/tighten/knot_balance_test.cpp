@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "ropenet/tighten/knot_balance.h"
 
@@ -70,6 +71,29 @@ TEST(KnotBalance, TouchingKnotsPushBack) {
   EXPECT_GT(tied_balance(knot, 0, 1).residual, 0.5);
   knot.touching = {flat(0)};
   EXPECT_LT(tied_balance(knot, 0, 1).residual, 1e-9);
+}
+
+// Allowing lower tensions can only help: a knot balanced at some ratio is balanced at every
+// lower one, so its evenness is at least that ratio. Knots on an edge of the object (two faces
+// under the body, four push directions) drawn at random, each rope bending over the edge.
+TEST(KnotBalance, LowerTensionRatiosNeverBalanceWorse) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int balanced_at_quarter = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    KnotForces k;
+    k.normal = Vec3(0, 0.3 * u(rng), 1).normalized();
+    k.body_normals = {Vec3(1, 0, 0.2 * u(rng)).normalized(), Vec3(0, 0, 1)};
+    k.in_contact = true;
+    for (int i = 0; i < 4; ++i) k.directions.push_back(Vec3(u(rng), u(rng), 0.5 * u(rng)).normalized());
+    const double at_quarter = tied_balance(k, 0.3, 0.25).residual;
+    EXPECT_LE(tied_balance(k, 0.3, 0.0).residual, at_quarter + 1e-6) << trial;
+    if (at_quarter <= 0.02) {
+      ++balanced_at_quarter;
+      EXPECT_GE(tension_evenness(k, 0.3, 0.02), 0.25 - 1e-3) << trial;
+    }
+  }
+  EXPECT_GT(balanced_at_quarter, 20);  // the draw does reach balanced knots
 }
 
 }  // namespace
