@@ -151,6 +151,7 @@ void curves_stage(const RunOptions& options, Progress* progress, RunResult& resu
 
 void select_stage(const RunOptions& options, Progress* progress, RunResult& result) {
   SelectOptions so;
+  so.rope_radius = rope_radius_unit(result.intake, options);
   so.k1 = options.k1;
   so.k2 = options.k2;
   so.seed = options.seed;

@@ -10,6 +10,7 @@
 
 #include "backends/milp/milp.h"
 #include "network/detail/curve_network.h"
+#include "network/detail/digons.h"
 #include "network/detail/ending_caps.h"
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/errors.h"
@@ -575,6 +576,13 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
     }
     st.shared_cap_paths = builder.shared_cap_paths;
     st.paired_caps = builder.paired_caps;
+    {
+      const SurfaceDistance distance(mesh);
+      ShortenOptions so;
+      so.clearance = opt.rope_radius;
+      so.spacing = mean_edge_length(mesh);
+      st.contracted_digons = contract_empty_digons(result.graph, distance, so, 6 * opt.rope_radius);
+    }
     break;
   }
   for (int l = 0; l < nl; ++l) st.loops_left_out += !active[l];

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "network/detail/curve_network.h"
+#include "network/detail/digons.h"
 #include "report/great_circles.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
@@ -182,6 +183,26 @@ TEST(Select, EveryCrossingOfTwoRopesIsAKnot) {
     EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), surface_chi) << input;
     EXPECT_EQ(s.sel.stats.unknotted_crossings, 0) << input;
   }
+}
+
+// Two ropes between the same two knots bounding an empty face fall onto one another when
+// shortened and leave both knots pulled one way (spot and the hammer had such faces): the
+// network stage merges their knots, and what it hands over has none left.
+TEST(Select, NoTwoRopesOfAFaceFallOntoOneAnother) {
+  int merged = 0;
+  for (const std::string input : {testing::mesh_path("hammer.obj"), testing::mesh_path("spot.obj")}) {
+    const Selected s = select_on(input);
+    const RopeGraph& g = s.sel.graph;
+    const SurfaceDistance distance(s.mesh);
+    ShortenOptions shorten;
+    shorten.clearance = SelectOptions{}.rope_radius;
+    shorten.spacing = mean_edge_length(s.mesh);
+    EXPECT_EQ(digons_falling_together(g, distance, shorten, 6 * shorten.clearance), 0) << input;
+    const int surface_chi = s.mesh.num_vertices() - s.mesh.num_faces() / 2;
+    EXPECT_EQ(g.num_nodes() - g.num_edges() + rotation_faces(g), surface_chi) << input;
+    merged += s.sel.stats.contracted_digons;
+  }
+  EXPECT_GT(merged, 0);  // the two models do have such faces before the merge
 }
 
 TEST(Select, SameInputSameGraph) {
