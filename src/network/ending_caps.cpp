@@ -185,6 +185,40 @@ std::vector<int> assign_slots(const TriMesh& mesh, const MeshAdjacency& adj, con
 
 namespace {
 
+// How far a knot at vertex v is from balance before its ropes are laid: the unit directions of
+// the shortest paths to the nodes (read `reach` along each) summed, along the surface, plus what
+// lifts it off (ropes leaving a dent). Eq. (11) at the cap's knot, with one tension.
+double cap_knot_pull(const TriMesh& mesh, const MeshAdjacency& adj, const std::vector<Search>& from_node, int v,
+                     double reach) {
+  Vec3 normal = Vec3::Zero();
+  for (int f : adj.vertex_faces(v)) normal += face_normal_scaled(mesh, f);
+  normal.normalize();
+  Vec3 sum = Vec3::Zero();
+  for (const Search& s : from_node) {
+    // Walk back towards the node until `reach` from v (or the path ends).
+    int w = v;
+    while (s.parent[w] >= 0 && (mesh.vertex(w) - mesh.vertex(v)).norm() < reach) w = s.parent[w];
+    const Vec3 d = mesh.vertex(w) - mesh.vertex(v);
+    if (d.norm() > 0) sum += d.normalized();
+  }
+  return (sum - sum.dot(normal) * normal).norm() + std::max(0.0, sum.dot(normal));
+}
+
+// Among the vertices at least half as deep as the deepest, the one of least pull; ties go to
+// the deeper vertex.
+template <class Usable>
+int balanced_vertex(const TriMesh& mesh, const MeshAdjacency& adj, const SideGraph& g, const Search& depth,
+                    double max_depth, const std::vector<Search>& from_node, double reach, Usable usable) {
+  int best = -1;
+  double best_residual = INFINITY;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (!g.allowed[v] || !usable(v) || !(depth.dist[v] >= 0.5 * max_depth)) continue;
+    const double residual = cap_knot_pull(mesh, adj, from_node, v, reach) - 1e-3 * depth.dist[v] / max_depth;
+    if (residual < best_residual) best_residual = residual, best = v;
+  }
+  return best;
+}
+
 // The cap of Fig. 14: k − 1 knots, every node joined to one (see the header).
 Cap knotted_cap(const TriMesh& mesh, const MeshAdjacency& adj, const TriangleTree& tree,
                 const std::vector<KeyLoop>& loops, int loop, int side, const std::vector<Vec3>& points) {
@@ -266,17 +300,22 @@ Cap knotted_cap(const TriMesh& mesh, const MeshAdjacency& adj, const TriangleTre
       if (!std::isfinite(s.dist[v])) return false;
     return true;
   };
-  // One knot sits at the apex (the deepest point: the tip of a branch, the pole of a ball);
+  // A single knot (k = 2) sits where its four ropes balance (`balanced_vertex`: the middle of
+  // a table's foot, the pole of a ball, not a corner or the inside of a spout's mouth);
   // several share the deep part of the side, each near its group of nodes.
   std::vector<int> knots;
   // A knot needs a free neighbour for each of its four paths.
   auto roomy = [&](int v) { return g.neighbours[v].size() >= 4; };
   if (k == 2) {
+    const auto usable = [&](int v) { return roomy(v) && reachable(v); };
     int apex = -1;
     for (int v = 0; v < mesh.num_vertices(); ++v)
-      if (g.allowed[v] && roomy(v) && reachable(v) && std::isfinite(depth.dist[v]) &&
-          (apex < 0 || depth.dist[v] > depth.dist[apex]))
+      if (g.allowed[v] && usable(v) && std::isfinite(depth.dist[v]) && (apex < 0 || depth.dist[v] > depth.dist[apex]))
         apex = v;
+    // The deepest vertex (the tip of a branch, the pole of a ball) unless its ropes would pull
+    // the knot by more than one rope's worth (a corner of a flat end, the inside of a dent).
+    if (apex < 0 || cap_knot_pull(mesh, adj, from_node, apex, 3 * edge) > 1.0)
+      apex = balanced_vertex(mesh, adj, g, depth, max_depth, from_node, 3 * edge, usable);
     if (apex < 0) throw NoNetError(which + "no place for a cap knot on its ending side");
     knots.push_back(apex);
     cap.knots.push_back(mesh.vertex(apex));

@@ -37,12 +37,12 @@ TEST(Pipeline, AFullRunEndsWithTheRopesCircuitAndGuide) {
   EXPECT_EQ(tied, r.net->num_nodes());  // every knot tied once (the start at its middle pass)
 }
 
-// Paper §5.2: at 400 kg the dumbbell's net has no plan under the nylon limit (its best is about
+// Paper §5.2: at 250 kg the dumbbell's net has no plan under the nylon limit (its best is about
 // 1.05 λ); a reinforcement loop through the overloaded edge, a new net around it, and the plan
-// is safe. Without the reinforcement the same run stays unsafe.
+// is safe (about 0.89 λ). Without the reinforcement the same run stays unsafe.
 TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   RunOptions opt;
-  opt.mass_kg = 400;
+  opt.mass_kg = 250;
   opt.stop_after = Stage::kHoist;
   const RawMesh dumbbell = load_input("shape:dumbbell");
   opt.reinforcement_rounds = 0;
