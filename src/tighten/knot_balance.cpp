@@ -64,15 +64,27 @@ std::vector<double> best_tensions(const KnotForces& k, const std::vector<Vec3>& 
   residual = residual_of(k, push, best, friction);
   for (int cycle = 0; cycle < 8 && residual > 1e-12 && ratio < 1; ++cycle) {
     for (size_t i = 0; i < best.size(); ++i) {
+      // Golden-section search: one new evaluation per step, the interval down to 1e-7.
+      constexpr double kGold = 0.6180339887498949;
       double lo = ratio, hi = 1;
       std::vector<double> t = best;
-      for (int it = 0; it < 40; ++it) {
-        const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-        t[i] = a;
-        const double ra = residual_of(k, push, t, friction);
-        t[i] = b;
-        const double rb = residual_of(k, push, t, friction);
-        (ra <= rb ? hi : lo) = ra <= rb ? b : a;
+      double a = hi - kGold * (hi - lo), b = lo + kGold * (hi - lo);
+      t[i] = a;
+      double ra = residual_of(k, push, t, friction);
+      t[i] = b;
+      double rb = residual_of(k, push, t, friction);
+      for (int it = 0; it < 34; ++it) {
+        if (ra <= rb) {
+          hi = b, b = a, rb = ra;
+          a = hi - kGold * (hi - lo);
+          t[i] = a;
+          ra = residual_of(k, push, t, friction);
+        } else {
+          lo = a, a = b, ra = rb;
+          b = lo + kGold * (hi - lo);
+          t[i] = b;
+          rb = residual_of(k, push, t, friction);
+        }
       }
       t[i] = 0.5 * (lo + hi);
       const double r = residual_of(k, push, t, friction);
@@ -92,6 +104,7 @@ TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
   TiedBalance best;
   best.residual = 1e300;
   for (const Vec3& n : push_directions(k)) {
+    if (best.residual == 0) break;  // none can do better (the same answer, sooner)
     double r = 0;
     std::vector<double> t = best_tensions(k, {n}, friction, ratio, r);
     if (r < best.residual) {
