@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 
 #include "tighten/shortest_rope.h"
@@ -101,7 +100,7 @@ void contract(RopeGraph& g, const Digon& d) {
   // The other ropes now run on to the merged knot along the route.
   auto extend = [&](HalfEdgeRef h, const Polyline& tail_from_knot) {
     Polyline& p = g.edges[h.edge].polyline;
-    Polyline ext = tail_from_knot;  // from the old knot to mid
+    const Polyline& ext = tail_from_knot;  // from the old knot to mid
     if (h.end == 0) {
       Polyline out = reversed(ext);
       out.insert(out.end(), p.begin() + 1, p.end());
@@ -137,7 +136,6 @@ void contract(RopeGraph& g, const Digon& d) {
       if (k > d.b) --k;
 }
 
-
 // The two ropes of a digon shortened between its (fixed) knots: the farthest either gets from
 // the other. Small when they fall together.
 double shortened_apart(const RopeGraph& g, const Digon& d, const SurfaceDistance& distance,
@@ -153,13 +151,19 @@ double shortened_apart(const RopeGraph& g, const Digon& d, const SurfaceDistance
   return apart;
 }
 
+// No third rope joins its knots (merging would leave a loop at the knot) and its ropes,
+// shortened, come within `together`.
+bool falls_together(const RopeGraph& g, const Digon& d, const SurfaceDistance& distance, const ShortenOptions& opt,
+                    double together) {
+  return edges_between(g, d.a, d.b) == 2 && shortened_apart(g, d, distance, opt) <= together;
+}
 
 // A digon whose two ropes fall together, or nullopt.
 std::optional<Digon> next_to_merge(const RopeGraph& g, const SurfaceDistance& distance, const ShortenOptions& opt,
                                    double together) {
   if (g.num_nodes() <= 2) return std::nullopt;
   for (const Digon& d : find_digons(g))
-    if (edges_between(g, d.a, d.b) == 2 && shortened_apart(g, d, distance, opt) <= together) return d;
+    if (falls_together(g, d, distance, opt, together)) return d;
   return std::nullopt;
 }
 
@@ -168,8 +172,7 @@ std::optional<Digon> next_to_merge(const RopeGraph& g, const SurfaceDistance& di
 int digons_falling_together(const RopeGraph& g, const SurfaceDistance& distance, const ShortenOptions& opt,
                             double together) {
   int n = 0;
-  for (const Digon& d : find_digons(g))
-    n += edges_between(g, d.a, d.b) == 2 && shortened_apart(g, d, distance, opt) <= together;
+  for (const Digon& d : find_digons(g)) n += falls_together(g, d, distance, opt, together);
   return n;
 }
 

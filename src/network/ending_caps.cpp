@@ -300,8 +300,8 @@ Cap knotted_cap(const TriMesh& mesh, const MeshAdjacency& adj, const TriangleTre
       if (!std::isfinite(s.dist[v])) return false;
     return true;
   };
-  // A single knot (k = 2) sits where its four ropes balance (`balanced_vertex`: the middle of
-  // a table's foot, the pole of a ball, not a corner or the inside of a spout's mouth);
+  // A single knot (k = 2) sits at the apex unless its ropes pull it off (then `balanced_vertex`:
+  // the middle of a table's foot, not a corner or the inside of a spout's mouth);
   // several share the deep part of the side, each near its group of nodes.
   std::vector<int> knots;
   // A knot needs a free neighbour for each of its four paths.

@@ -57,7 +57,7 @@ Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
 }
 
 // The tensions in [ratio, 1] that balance the knot best against one push direction. The residual
-// is convex in each tension for a fixed push: a ternary search per coordinate, a few cycles.
+// is convex in each tension for a fixed push: a line search per coordinate, a few cycles.
 std::vector<double> best_tensions(const KnotForces& k, const std::vector<Vec3>& push, double friction, double ratio,
                                   double& residual) {
   std::vector<double> best(k.directions.size(), 1.0);

@@ -47,8 +47,8 @@ struct SelectStats {
   int selected = 0;        ///< curves chosen
   int shared_cap_paths = 0;  ///< cap paths that run along another for a stretch (crowded caps)
   int paired_caps = 0;       ///< ending loops too narrow for a knot, closed by paired paths
-  int loops_left_out = 0;
-  int contracted_digons = 0;  ///< empty two-edge faces whose knots were merged into one    ///< key loops that could not take part (see relaxations)
+  int loops_left_out = 0;    ///< key loops that could not take part (see relaxations)
+  int contracted_digons = 0;  ///< empty two-rope faces whose knots were merged into one
   double length_unit = 0;  ///< rope length before tightening, unit frame
   /// Places where two ropes cross without a knot, from the Euler characteristic of the
   /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
