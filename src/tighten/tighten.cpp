@@ -91,6 +91,12 @@ class KnotRelaxer {
     return restored;
   }
 
+  // The residuals at k and at the far knots of its edges (a move changes all of them): the
+  // largest, and the sum of squares.
+  struct Residuals {
+    double worst = 0, squares = 0;
+  };
+
   KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
   double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
 
@@ -128,7 +134,7 @@ class KnotRelaxer {
     const std::vector<int> edges = incident_edges(k);
     std::vector<Polyline> saved;
     for (int e : edges) saved.push_back(net_.edges[e].polyline);
-    const double worst_before = worst_residual_around(k);
+    const Residuals residuals_before = residuals_around(k);
     const double edges_before = edges_length(edges);
     for (const double sense : {1.0, -1.0}) {
       Vec3 step = sense * newton;
@@ -138,7 +144,7 @@ class KnotRelaxer {
         const bool ok = place_knot_and_ropes(k, moved, edges, saved);
         const double longer = edges_length(edges) - edges_before;
         if (ok && total_length_ + longer <= length_limit_ && layouts_kept_around(k) &&
-            worst_residual_around(k) < worst_before) {
+            better(residuals_around(k), residuals_before)) {
           total_length_ += longer;
           ++accepted_;
           return true;
@@ -149,6 +155,18 @@ class KnotRelaxer {
     }
     ++rejected_;
     return false;
+  }
+
+  // A move is kept if it lowers the largest residual about the knot — or, once that alone
+  // leaves every knot stuck, if it lowers either that or the sum of their squares. The largest
+  // alone refuses every first move where a knot's neighbours are as unbalanced as it is (a
+  // ring of knots all pulled the same way, round a neck: balancing one unsettles the others a
+  // little); the sum alone trades one bad knot for several slightly worse ones and can stall
+  // nets the largest balances. So the first is tried to the end, then the second.
+  void accept_lower_sums() { lower_sums_ = true; }
+  bool accepts_lower_sums() const { return lower_sums_; }
+  bool better(const Residuals& after, const Residuals& before) const {
+    return after.worst < before.worst || (lower_sums_ && after.squares < before.squares);
   }
 
   // The net may not end longer than this (the initial net, lifted to the rope's clearance).
@@ -271,11 +289,18 @@ class KnotRelaxer {
     return {a + s * u, c + t2 * v};
   }
 
-  // The largest residual at k and the far knots of its edges (a move changes all of them).
-  double worst_residual_around(int k) const {
-    double worst = residual(k);
-    for (const HalfEdgeRef& h : incident_[k]) worst = std::max(worst, residual(net_.edges[h.edge].ends[1 - h.end]));
-    return worst;
+  Residuals residuals_around(int k) const {
+    std::vector<int> knots = {k};
+    for (const HalfEdgeRef& h : incident_[k]) knots.push_back(net_.edges[h.edge].ends[1 - h.end]);
+    std::sort(knots.begin(), knots.end());
+    knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+    Residuals r;
+    for (int j : knots) {
+      const double rj = residual(j);
+      r.worst = std::max(r.worst, rj);
+      r.squares += rj * rj;
+    }
+    return r;
   }
 
   // The polyline of half-edge h read from its knot outwards, and written back.
@@ -379,6 +404,7 @@ class KnotRelaxer {
   double knot_size_ = 0, min_edge_ = 0, contact_ = 0, max_step_ = 0;
   double length_limit_ = 1e300, total_length_ = 0;
   int blocked_ = 0, accepted_ = 0, rejected_ = 0;
+  bool lower_sums_ = false;
 };
 
 void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, const TightenOptions& opt,
@@ -444,7 +470,8 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   if (opt.move_knots) st.restored_knots = relax.restore_layouts();
   const int knots = result.graph.num_nodes();
   // Rounds until balanced, until no knot can move, or until ten rounds bring the worst
-  // residual down by less than 1 % (knots that only shuffle about a stuck one).
+  // residual down by less than 1 % (knots that only shuffle about a stuck one) — each of the
+  // last two first under the stricter rule for keeping a move, then under the looser.
   double best_worst = 1e300;
   int stalled = 0;
   for (st.rounds = 0; opt.move_knots && st.rounds < opt.max_rounds && stalled < 10; ++st.rounds) {
@@ -456,9 +483,15 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
       // Knots already well inside the tolerance are left alone (they would only jitter).
       if (r > 0.5 * opt.residual_tol && relax.move_knot(k)) ++moved;
     }
-    if (worst <= opt.residual_tol || moved == 0) break;
+    if (worst <= opt.residual_tol) break;
     stalled = worst < 0.99 * best_worst ? 0 : stalled + 1;
     best_worst = std::min(best_worst, worst);
+    if ((moved == 0 || stalled >= 10) && !relax.accepts_lower_sums()) {
+      relax.accept_lower_sums();
+      stalled = 0;
+    } else if (moved == 0) {
+      break;
+    }
   }
   st.length_after = result.graph.total_length();
   st.knot_moves = relax.accepted();

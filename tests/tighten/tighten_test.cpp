@@ -97,71 +97,129 @@ TEST(Tighten, PipelineWritesOnlyBalancedNets) {
   EXPECT_LE(r.tightening->max_residual, 0.02);
 }
 
-// An hourglass: a surface of revolution about z, radius 0.2 + 0.6 (z − 0.5)² for z in [0, 1]
-// (narrowest, 0.2, at z = 0.5), closed by flat discs.
-double hourglass_radius(double z) { return 0.2 + 0.6 * (z - 0.5) * (z - 0.5); }
+// An hourglass, smooth all over: a surface of revolution about z whose radius is
+// 0.275 + 0.075 cos 2πz for z in [0, 1] (0.35 at the ends, narrowest, 0.2, at z = 0.5), closed by
+// half-spheres of radius 0.35 (the radius' slope is 0 where they meet it). Sharp rims would test
+// the rims, not the neck.
+double hourglass_radius(double z) { return 0.275 + 0.075 * std::cos(2 * M_PI * z); }
+constexpr double kCap = 0.35;
 
-TriMesh hourglass(int around = 160, int along = 160) {
+// The meridian from the bottom pole to the top pole as (radius, z), poles excluded.
+std::vector<std::pair<double, double>> hourglass_meridian(int cap_rings, int neck_rings) {
+  std::vector<std::pair<double, double>> m;
+  for (int j = 1; j < cap_rings; ++j) {  // bottom half-sphere, from its pole up to its equator
+    const double a = 0.5 * M_PI * j / cap_rings;
+    m.push_back({kCap * std::sin(a), -kCap * std::cos(a)});
+  }
+  for (int j = 0; j <= neck_rings; ++j) {
+    const double z = double(j) / neck_rings;
+    m.push_back({hourglass_radius(z), z});
+  }
+  for (int j = cap_rings - 1; j >= 1; --j) {
+    const double a = 0.5 * M_PI * j / cap_rings;
+    m.push_back({kCap * std::sin(a), 1 + kCap * std::cos(a)});
+  }
+  return m;
+}
+
+TriMesh hourglass(int around = 160) {
+  const auto meridian = hourglass_meridian(40, 120);
+  const int rings = static_cast<int>(meridian.size());
   TriMesh m;
-  m.V.resize(around * (along + 1) + 2, 3);
-  for (int j = 0; j <= along; ++j)
+  m.V.resize(around * rings + 2, 3);
+  for (int j = 0; j < rings; ++j)
     for (int i = 0; i < around; ++i) {
-      const double z = double(j) / along, a = 2 * M_PI * i / around;
-      m.V.row(j * around + i) << hourglass_radius(z) * std::cos(a), hourglass_radius(z) * std::sin(a), z;
+      const double a = 2 * M_PI * i / around;
+      m.V.row(j * around + i) << meridian[j].first * std::cos(a), meridian[j].first * std::sin(a), meridian[j].second;
     }
-  const int bottom = around * (along + 1), top = bottom + 1;
-  m.V.row(bottom) << 0, 0, 0;
-  m.V.row(top) << 0, 0, 1;
+  const int bottom = around * rings, top = bottom + 1;
+  m.V.row(bottom) << 0, 0, -kCap;
+  m.V.row(top) << 0, 0, 1 + kCap;
   std::vector<std::array<int, 3>> faces;
-  for (int j = 0; j < along; ++j)
+  for (int j = 0; j + 1 < rings; ++j)
     for (int i = 0; i < around; ++i) {
       const int a = j * around + i, b = j * around + (i + 1) % around;
       faces.push_back({a, b, b + around});
       faces.push_back({a, b + around, a + around});
     }
+  const int last = (rings - 1) * around;
   for (int i = 0; i < around; ++i) {
     faces.push_back({bottom, (i + 1) % around, i});
-    faces.push_back({top, along * around + i, along * around + (i + 1) % around});
+    faces.push_back({top, last + i, last + (i + 1) % around});
   }
   m.F.resize(static_cast<int>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f) m.F.row(f) << faces[f][0], faces[f][1], faces[f][2];
   return m;
 }
 
-TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
-  // One knot on the side, at z = 0.65: a loop round the neck through it (edge 0) and a loop
-  // over the ends through it (edge 1), crossing there. The neck loop can only get shorter by
-  // carrying the knot down to the waist, and must stay round it.
-  const TriMesh mesh = hourglass();
-  const double z0 = 0.65, lift = 0.006;
+// A basket on each end of the hourglass, tied to a loop round its neck: four knots on the neck
+// loop at z = z0, and from each a rope up over the top to a knot at the top pole and one down
+// to a knot at the bottom pole (an octahedron's net: 6 knots, 12 ropes). Each basket holds its
+// end, so nothing can slide off; the net is not held by symmetry alone (a single loop over both
+// ends would slide off an end).
+RopeGraph hourglass_baskets(double z0, double lift) {
   RopeGraph net;
-  net.nodes = {Vec3(hourglass_radius(z0) + lift, 0, z0)};
-  Polyline neck, over = {net.nodes[0]};
-  for (int i = 0; i <= 200; ++i) {
-    const double a = 2 * M_PI * i / 200, r = hourglass_radius(z0) + lift;
-    neck.push_back(Vec3(r * std::cos(a), r * std::sin(a), z0));
+  const double r0 = hourglass_radius(z0) + lift;
+  for (int k = 0; k < 4; ++k) net.nodes.push_back(Vec3(r0 * std::cos(k * M_PI / 2), r0 * std::sin(k * M_PI / 2), z0));
+  const int top = 4, bottom = 5;
+  net.nodes.push_back(Vec3(0, 0, 1 + kCap + lift));
+  net.nodes.push_back(Vec3(0, 0, -kCap - lift));
+  const auto meridian = hourglass_meridian(40, 120);
+  for (int k = 0; k < 4; ++k) {  // edges 3k (neck arc to the next knot), 3k + 1 (up), 3k + 2 (down)
+    const double a = k * M_PI / 2;
+    const auto at = [&](double r, double z) { return Vec3((r + lift) * std::cos(a), (r + lift) * std::sin(a), z); };
+    Polyline arc, up = {net.nodes[k]}, down = {net.nodes[k]};
+    for (int i = 0; i <= 50; ++i) {
+      const double b = a + M_PI / 2 * i / 50;
+      arc.push_back(Vec3(r0 * std::cos(b), r0 * std::sin(b), z0));
+    }
+    arc.back() = net.nodes[(k + 1) % 4];
+    for (const auto& [r, z] : meridian)
+      if (z > z0 + 1e-9) up.push_back(at(r, z + (z > 1 ? lift * (z - 1) / kCap : 0)));
+    up.push_back(net.nodes[top]);
+    for (auto it = meridian.rbegin(); it != meridian.rend(); ++it)
+      if (it->second < z0 - 1e-9) down.push_back(at(it->first, it->second + (it->second < 0 ? lift * it->second / kCap : 0)));
+    down.push_back(net.nodes[bottom]);
+    net.edges.push_back({{k, (k + 1) % 4}, arc, EdgeKind::kKeyLoop});
+    net.edges.push_back({{k, top}, up, EdgeKind::kKeyLoop});
+    net.edges.push_back({{k, bottom}, down, EdgeKind::kKeyLoop});
   }
-  // Up the +x side, across the top, down the −x side, across the bottom, up to the knot.
-  for (double z = z0 + 0.01; z < 1; z += 0.01) over.push_back(Vec3(hourglass_radius(z) + lift, 0, z));
-  for (double x = 0.35; x > -0.35; x -= 0.02) over.push_back(Vec3(x, 0, 1 + lift));
-  for (double z = 1; z > 0; z -= 0.01) over.push_back(Vec3(-hourglass_radius(z) - lift, 0, z));
-  for (double x = -0.35; x < 0.35; x += 0.02) over.push_back(Vec3(x, 0, -lift));
-  for (double z = 0.01; z < z0 - 0.005; z += 0.01) over.push_back(Vec3(hourglass_radius(z) + lift, 0, z));
-  over.push_back(net.nodes[0]);
-  net.edges.push_back({{0, 0}, neck, EdgeKind::kKeyLoop});
-  net.edges.push_back({{0, 0}, over, EdgeKind::kKeyLoop});
-  // Seen from +x (y to the right, z up): neck leaves along +y, over along +z, then −y, −z.
-  net.rotation = {{HalfEdgeRef{0, 0}, HalfEdgeRef{1, 0}, HalfEdgeRef{0, 1}, HalfEdgeRef{1, 1}}};
+  // Counter-clockwise seen from outside: at a neck knot the arc on (+angle), up, the arc back,
+  // down; round the top pole by increasing angle, round the bottom pole by decreasing.
+  for (int k = 0; k < 4; ++k) {
+    const int before = 3 * ((k + 3) % 4);
+    net.rotation.push_back({HalfEdgeRef{3 * k, 0}, HalfEdgeRef{3 * k + 1, 0}, HalfEdgeRef{before, 1}, HalfEdgeRef{3 * k + 2, 0}});
+  }
+  net.rotation.push_back({HalfEdgeRef{1, 1}, HalfEdgeRef{4, 1}, HalfEdgeRef{7, 1}, HalfEdgeRef{10, 1}});
+  net.rotation.push_back({HalfEdgeRef{2, 1}, HalfEdgeRef{11, 1}, HalfEdgeRef{8, 1}, HalfEdgeRef{5, 1}});
+  return net;
+}
+
+TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
+  // The neck loop starts at z = 0.65, above the waist (z = 0.5, radius 0.2): it can only get
+  // shorter by carrying its knots down to the waist, and the baskets pull them evenly up and
+  // down only there.
+  const TriMesh mesh = hourglass();
+  const RopeGraph net = hourglass_baskets(0.65, 0.006);
   TightenOptions opt;
   opt.friction = 0;
-  opt.tension_ratio = 1;  // one tension: the paper's balance, which holds here
+  opt.tension_ratio = 1;  // one tension: the paper's balance
   const TightenResult t = tighten_net(mesh, net, opt);
   EXPECT_TRUE(t.stats.converged) << t.stats.max_residual << " after " << t.stats.rounds << " rounds, "
                                  << t.stats.knot_moves << " moves, " << t.stats.rejected_moves << " refused";
   EXPECT_TRUE(t.stats.layout_kept);
-  EXPECT_NEAR(t.graph.nodes[0].z(), 0.5, 0.02);
-  // Round the waist: the circle of radius 0.2 + r.
-  EXPECT_NEAR(polyline_length(t.graph.edges[0].polyline), 2 * M_PI * (0.2 + opt.rope_radius), 0.02);
+  EXPECT_LE(t.stats.length_after, t.stats.length_before);
+  double neck = 0;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(t.graph.nodes[k].z(), 0.5, 0.02) << "knot " << k;
+    for (const Vec3& p : t.graph.edges[3 * k].polyline) EXPECT_NEAR(p.z(), 0.5, 0.02);
+    neck += polyline_length(t.graph.edges[3 * k].polyline);
+  }
+  // Round the waist: the circle of radius 0.2 + r, a little longer where the baskets lift the
+  // knots off it (each pulled out by its two ropes over the rims).
+  const double waist = 2 * M_PI * (0.2 + opt.rope_radius);
+  EXPECT_GE(neck, waist - 0.01);
+  EXPECT_LE(neck, waist + 0.04);
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
 }
 
