@@ -60,6 +60,53 @@ bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, cons
   return distance.tree().first_intersection(a, b).has_value();
 }
 
+namespace {
+
+// Appends to `out` (which ends where the chord starts) the chord to b, bent round the edges and
+// corners of the object it cuts: its middle pushed out to the clearance, a few levels deep.
+// False where the chord passes through the object instead: no bending on one side mends it (a
+// half stays through at every level), the way out from its middle is long beside the chord (a
+// body, not an edge), or it enters and leaves by faces looking nearly opposite ways (across a
+// plate or a rod; a sharp rim of 60° still bends round).
+bool append_bent_round(const SurfaceDistance& distance, Polyline& out, const Vec3& b, double clearance, int levels) {
+  const Vec3 a = out.back();
+  if (!segment_crosses_object(distance, a, b)) {
+    out.push_back(b);
+    return true;
+  }
+  const auto enter = distance.tree().first_intersection(a, b), leave = distance.tree().first_intersection(b, a);
+  if (levels == 0 || !enter || !leave) return false;
+  const TriMesh& mesh = distance.tree().mesh();
+  if (face_normal(mesh, enter->face).dot(face_normal(mesh, leave->face)) < -0.9) return false;
+  // Only a clip: the way out from the chord's middle is short beside the chord (not a way
+  // round a body the chord runs through).
+  const Vec3 middle = distance.push_out(0.5 * (a + b), clearance);
+  if ((middle - 0.5 * (a + b)).norm() > 0.5 * (b - a).norm()) return false;
+  return append_bent_round(distance, out, middle, clearance, levels - 1) &&
+         append_bent_round(distance, out, b, clearance, levels - 1);
+}
+
+constexpr int kBendLevels = 4;
+
+}  // namespace
+
+bool segment_passes_through(const SurfaceDistance& distance, const Vec3& a, const Vec3& b, double clearance) {
+  Polyline out = {a};
+  return !append_bent_round(distance, out, b, clearance, kBendLevels);
+}
+
+Polyline bent_round_corners(const SurfaceDistance& distance, const Polyline& line, double clearance) {
+  Polyline out = {line.front()};
+  for (size_t i = 1; i < line.size(); ++i) {
+    const size_t before = out.size();
+    if (!append_bent_round(distance, out, line[i], clearance, kBendLevels)) {
+      out.resize(before);
+      out.push_back(line[i]);
+    }
+  }
+  return out;
+}
+
 Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, double spacing, double clearance) {
   const double length = polyline_length(line);
   const int pieces = std::max(2, static_cast<int>(std::ceil(length / spacing)));
@@ -67,22 +114,8 @@ Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, do
   for (int i = 1; i < pieces; ++i)
     out.push_back(distance.push_out(point_at_arc_length(line, length * i / pieces), clearance));
   out.push_back(line.back());
-  // A chord between two points outside may still cut an edge or corner of the object: split
-  // it at its middle, pushed out, until none does (a few levels suffice at this spacing).
-  for (int level = 0; level < 8; ++level) {
-    Polyline split = {out.front()};
-    bool changed = false;
-    for (size_t i = 1; i < out.size(); ++i) {
-      if (segment_crosses_object(distance, out[i - 1], out[i])) {
-        split.push_back(distance.push_out(0.5 * (out[i - 1] + out[i]), clearance));
-        changed = true;
-      }
-      split.push_back(out[i]);
-    }
-    out.swap(split);
-    if (!changed) break;
-  }
-  return out;
+  // A chord between two points outside may still cut an edge or corner of the object.
+  return bent_round_corners(distance, out, clearance);
 }
 
 bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyline& b, double skip, double touch) {
@@ -112,6 +145,7 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
   const int m = static_cast<int>(line.size()) - 2;  // interior points
   if (m <= 0) {
     report.converged = true;
+    line = bent_round_corners(distance, line, opt.clearance);
     return report;
   }
   // A contact point's normal motion is held by this stiffness (relative to the rope's 2).
@@ -170,8 +204,8 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
       energy_stalled = false;
       bool crosses = false;
       for (int i = 0; i + 1 < static_cast<int>(trial.size()) && !crosses; ++i)
-        crosses = segment_crosses_object(distance, trial[i], trial[i + 1]) ||
-                  (i > 0 && segment_crosses_object(distance, line[i], trial[i]));
+        crosses = segment_passes_through(distance, trial[i], trial[i + 1], opt.clearance) ||
+                  (i > 0 && segment_passes_through(distance, line[i], trial[i], opt.clearance));
       accepted = !crosses;
     }
     if (!accepted) {
@@ -189,6 +223,9 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
       break;
     }
   }
+  // The steps let chords cut an edge by a little (points evenly spaced round a sharp edge
+  // always do): the rope handed back goes round it.
+  line = bent_round_corners(distance, line, opt.clearance);
   return report;
 }
 

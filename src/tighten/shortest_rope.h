@@ -34,6 +34,15 @@ Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearanc
 /// add up to more than the segment's length: the distance is 1-Lipschitz).
 bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b);
 
+/// Whether segment [a, b] passes through the object: it cuts it and cannot be bent round on one
+/// side (its middle pushed out to `clearance`, a few levels deep), as a chord across a sharp
+/// edge can; one that enters and leaves by faces looking nearly opposite ways cannot.
+bool segment_passes_through(const SurfaceDistance& distance, const Vec3& a, const Vec3& b, double clearance);
+
+/// `line` with every chord that cuts an edge or corner of the object bent round it (points
+/// inserted, pushed out to `clearance`); chords that pass through are left as they are.
+Polyline bent_round_corners(const SurfaceDistance& distance, const Polyline& line, double clearance);
+
 /// Points of `line` (ends included) resampled every ~`spacing`, pushed out to `clearance`.
 Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, double spacing, double clearance);
 

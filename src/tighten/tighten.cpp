@@ -368,11 +368,12 @@ class KnotRelaxer {
       s += (old[i] - old[i - 1]).norm();
       const double w0 = std::max(0.0, 1 - s / reach0), w1 = std::max(0.0, 1 - (length - s) / reach1);
       line[i] = dist_.push_out(old[i] + w0 * shift0 + w1 * shift1, opt_.rope_radius);
-      if (segment_crosses_object(dist_, old[i], line[i])) return false;
+      if (segment_passes_through(dist_, old[i], line[i], opt_.rope_radius)) return false;
     }
     net_.edges[e].polyline = std::move(line);
     attach_ends(e);
-    const Polyline& now = net_.edges[e].polyline;
+    Polyline& now = net_.edges[e].polyline;
+    now = bent_round_corners(dist_, now, opt_.rope_radius);
     for (size_t i = 1; i < now.size(); ++i)
       if (segment_crosses_object(dist_, now[i - 1], now[i])) return false;
     return true;
