@@ -51,8 +51,17 @@ double balance_residual(const Vec3& f, const Vec3& normal, bool in_contact, doub
 }
 
 Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching) {
-  for (int pass = 0; pass < (touching.size() > 1 ? 20 : 1); ++pass)
-    for (const Vec3& u : touching) f -= std::max(0.0, f.dot(u)) * u;
+  for (int pass = 0; pass < (touching.size() > 1 ? 20 : 1); ++pass) {
+    bool changed = false;
+    for (const Vec3& u : touching) {
+      const double push = f.dot(u);
+      if (push > 0) {
+        f -= push * u;
+        changed = true;
+      }
+    }
+    if (!changed) break;  // a pass that removes nothing leaves every later pass the same
+  }
   return f;
 }
 
@@ -63,6 +72,7 @@ std::vector<double> best_tensions(const KnotForces& k, const std::vector<Vec3>& 
   std::vector<double> best(k.directions.size(), 1.0);
   residual = residual_of(k, push, best, friction);
   for (int cycle = 0; cycle < 8 && residual > 1e-12 && ratio < 1; ++cycle) {
+    const std::vector<double> start = best;
     for (size_t i = 0; i < best.size(); ++i) {
       // Golden-section search: one new evaluation per step, the interval down to 1e-7.
       constexpr double kGold = 0.6180339887498949;
@@ -93,6 +103,7 @@ std::vector<double> best_tensions(const KnotForces& k, const std::vector<Vec3>& 
         best = t;
       }
     }
+    if (best == start) break;  // a cycle that changed nothing would repeat itself
   }
   return best;
 }

@@ -144,7 +144,7 @@ class KnotRelaxer {
         const bool ok = place_knot_and_ropes(k, moved, edges, saved);
         const double longer = edges_length(edges) - edges_before;
         if (ok && total_length_ + longer <= length_limit_ && layouts_kept_around(k) &&
-            better(residuals_around(k), residuals_before)) {
+            improves_around(k, residuals_before)) {
           total_length_ += longer;
           ++accepted_;
           return true;
@@ -289,18 +289,36 @@ class KnotRelaxer {
     return {a + s * u, c + t2 * v};
   }
 
-  Residuals residuals_around(int k) const {
-    std::vector<int> knots = {k};
+  // k, then the far knots of its edges (each once, in index order).
+  std::vector<int> knots_around(int k) const {
+    std::vector<int> knots;
     for (const HalfEdgeRef& h : incident_[k]) knots.push_back(net_.edges[h.edge].ends[1 - h.end]);
     std::sort(knots.begin(), knots.end());
     knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+    knots.erase(std::remove(knots.begin(), knots.end(), k), knots.end());
+    knots.insert(knots.begin(), k);
+    return knots;
+  }
+  Residuals residuals_around(int k) const {
     Residuals r;
-    for (int j : knots) {
+    for (int j : knots_around(k)) {
       const double rj = residual(j);
       r.worst = std::max(r.worst, rj);
       r.squares += rj * rj;
     }
     return r;
+  }
+  // better(residuals_around(k), before), stopping as soon as the answer is no (both sums only
+  // grow knot by knot): a knot's balance is the costly part of a trial move.
+  bool improves_around(int k, const Residuals& before) const {
+    Residuals r;
+    for (int j : knots_around(k)) {
+      const double rj = residual(j);
+      r.worst = std::max(r.worst, rj);
+      r.squares += rj * rj;
+      if (r.worst >= before.worst && (!lower_sums_ || r.squares >= before.squares)) return false;
+    }
+    return better(r, before);
   }
 
   // The polyline of half-edge h read from its knot outwards, and written back.
