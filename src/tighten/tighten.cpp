@@ -143,13 +143,15 @@ class KnotRelaxer {
         if (segment_crosses_object(dist_, knot, moved)) continue;
         const bool ok = place_knot_and_ropes(k, moved, edges, saved);
         const double longer = edges_length(edges) - edges_before;
-        if (ok && total_length_ + longer <= length_limit_ && layouts_kept_around(k) &&
-            improves_around(k, residuals_before)) {
+        std::vector<std::pair<int, Polyline>> exchanged;  // ropes uncrossed at neighbours, as they were
+        if (ok && total_length_ + longer <= length_limit_ &&
+            (layouts_kept_around(k) || uncross_around(k, exchanged)) && improves_around(k, residuals_before)) {
           total_length_ += longer;
           ++accepted_;
           return true;
         }
         net_.nodes[k] = knot;
+        for (auto it = exchanged.rbegin(); it != exchanged.rend(); ++it) net_.edges[it->first].polyline = it->second;
         for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
       }
     }
@@ -401,6 +403,31 @@ class KnotRelaxer {
     attach_ends(e);
     const ShortenReport r = shorten_between_fixed_ends(dist_, net_.edges[e].polyline, shorten_);
     if (r.blocked) ++blocked_;
+  }
+
+  // A move can leave two ropes that share their way out of a knot (side by side, the order
+  // between them undefined) a little apart the wrong way round: shortest, each passes over the
+  // other. Real ropes cannot; exchanging their parts up to where they meet again puts them back
+  // in the net's order, at the same length (as uncross_ropes does after the first shortening).
+  // Tried at every guarded knot about k whose layout the move changed; the ropes' previous
+  // polylines go to `exchanged`, for the caller to restore. True if every layout is kept after.
+  bool uncross_around(int k, std::vector<std::pair<int, Polyline>>& exchanged) {
+    for (int j : knots_around(k)) {
+      if (!guarded_[j] || layout_kept(j)) continue;
+      bool done = false;
+      for (size_t a = 0; a < incident_[j].size() && !done; ++a)
+        for (size_t b = a + 1; b < incident_[j].size() && !done; ++b) {
+          const int ea = incident_[j][a].edge, eb = incident_[j][b].edge;
+          const Polyline pa = net_.edges[ea].polyline, pb = net_.edges[eb].polyline;
+          done = exchange_prefixes(j, incident_[j][a], incident_[j][b]);
+          if (done) {
+            exchanged.emplace_back(ea, pa);
+            exchanged.emplace_back(eb, pb);
+          }
+        }
+      if (!done) return false;
+    }
+    return layouts_kept_around(k);
   }
 
   // The layout at k and at the far knots of its edges (their edges changed too).
