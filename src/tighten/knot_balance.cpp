@@ -129,14 +129,23 @@ TiedBalance tied_balance(const KnotForces& k, double friction, double ratio) {
 }
 
 double tension_evenness(const KnotForces& k, double friction, double tol) {
-  if (tied_balance(k, friction, 1.0).residual <= tol) return 1.0;
-  if (tied_balance(k, friction, 0.0).residual > tol) return -1.0;
-  double lo = 0, hi = 1;  // balanced at lo, not at hi
-  for (int it = 0; it < 12; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (tied_balance(k, friction, mid).residual <= tol ? lo : hi) = mid;
+  // The descent is a local one: at a lower ratio it can stop worse than at a higher (the
+  // feasible set grows, the path to its best changes), so a knot balanced at 0.25 could read
+  // as unbalanced at 0. Scanning down from 1 finds the largest balanced ratio on a grid of 0.05
+  // (the tension ratios a net is tightened at are on it); bisection refines it below the next.
+  constexpr int kSteps = 20;
+  for (int i = kSteps; i >= 0; --i) {
+    const double ratio = double(i) / kSteps;
+    if (tied_balance(k, friction, ratio).residual > tol) continue;
+    if (i == kSteps) return 1.0;
+    double lo = ratio, hi = double(i + 1) / kSteps;  // balanced at lo, not at hi
+    for (int it = 0; it < 8; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (tied_balance(k, friction, mid).residual <= tol ? lo : hi) = mid;
+    }
+    return lo;
   }
-  return lo;
+  return -1.0;
 }
 
 }  // namespace ropenet

@@ -136,8 +136,14 @@ class KnotRelaxer {
     for (int e : edges) saved.push_back(net_.edges[e].polyline);
     const Residuals residuals_before = residuals_around(k);
     const double edges_before = edges_length(edges);
-    for (const double sense : {1.0, -1.0}) {
-      Vec3 step = sense * newton;
+    // Along the pull, against it, then across it (either way, in the tangent plane): the
+    // residual is not smooth where a rope bends round an edge near the knot or a knot's
+    // tensions change which bound they sit on, and can rise both ways along the pull.
+    const Vec3 across = normal.cross(newton);
+    std::vector<Vec3> directions = {newton, -newton};
+    if (lower_sums_) directions.insert(directions.end(), {across, -across});
+    for (const Vec3& direction : directions) {
+      Vec3 step = direction;
       for (int attempt = 0; attempt < 6 && step.norm() > 1e-9; ++attempt, step *= 0.5) {
         const Vec3 moved = place_knot(knot + step, stays_on);
         if (segment_crosses_object(dist_, knot, moved)) continue;

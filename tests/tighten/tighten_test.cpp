@@ -227,7 +227,7 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
 TEST(Tighten, BalancedNetsPassValidate) {
   const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
                                            "shape:mug", testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
-                                           testing::mesh_path("torus.obj"),
+                                           testing::mesh_path("torus.obj"), "shape:table",
                                            // Touching knots, judged as one by the stage and by validate:
                                            testing::mesh_path("hammer.obj")};
   for (const std::string& input : inputs) {

@@ -39,7 +39,8 @@ Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching);
 /// cyclic coordinate descent).
 TiedBalance tied_balance(const KnotForces& knot, double friction, double ratio);
 
-/// The largest ratio in [0, 1] at which the knot balances within `tol` (−1 if none does):
+/// The largest ratio in [0, 1] at which the knot balances within `tol`, scanned down in steps
+/// of 0.05 and refined by bisection (−1 if none balances):
 /// 1 means its ropes could share one tension, as a rope sliding through the knot would.
 double tension_evenness(const KnotForces& knot, double friction, double tol);
 
