@@ -103,9 +103,11 @@ class KnotRelaxer {
   // Moves knot k out of imbalance: first along what is left of its ropes' pull once the
   // surface and friction have taken their share (the way the net slides, shortening it), by
   // a Newton-sized step; if that leaves it no better balanced (a knot sliding off a convex
-  // part), against it — the tied net is then balanced a little uphill. Steps are halved until
-  // the residuals at k and its neighbours go down without crossing the object, knots passing
-  // into each other, a layout changing, or the net growing longer than it started.
+  // part), against it — the tied net is then balanced a little uphill — and, in the second
+  // phase of the rule for keeping a move (accept_lower_sums), across it. Steps are halved until
+  // the residuals at k and its neighbours go down (`better`) without crossing the object, knots
+  // passing into each other, a guarded layout changing (after uncrossing side-by-side ropes),
+  // or the net growing longer than it started.
   bool move_knot(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
