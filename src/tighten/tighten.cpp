@@ -52,15 +52,26 @@ class KnotRelaxer {
   // in the net's order. Returns the number of knots so repaired.
   int uncross_ropes() {
     int repaired = 0;
-    for (int k = 0; k < net_.num_nodes(); ++k) {
-      if (layout_kept(k)) continue;
-      bool done = false;
-      for (size_t a = 0; a < incident_[k].size() && !done; ++a)
-        for (size_t b = a + 1; b < incident_[k].size() && !done; ++b)
-          done = exchange_prefixes(k, incident_[k][a], incident_[k][b]);
-      repaired += done;
-    }
+    for (int k = 0; k < net_.num_nodes(); ++k)
+      if (!layout_kept(k)) repaired += uncross_at(k, nullptr);
     return repaired;
+  }
+
+  // Exchanges the first pair of k's ropes whose exchange restores k's layout; their previous
+  // polylines go to `exchanged` (if given). False if no pair does.
+  bool uncross_at(int k, std::vector<std::pair<int, Polyline>>* exchanged) {
+    for (size_t a = 0; a < incident_[k].size(); ++a)
+      for (size_t b = a + 1; b < incident_[k].size(); ++b) {
+        const int ea = incident_[k][a].edge, eb = incident_[k][b].edge;
+        const Polyline pa = net_.edges[ea].polyline, pb = net_.edges[eb].polyline;
+        if (!exchange_prefixes(k, incident_[k][a], incident_[k][b])) continue;
+        if (exchanged) {
+          exchanged->emplace_back(ea, pa);
+          exchanged->emplace_back(eb, pb);
+        }
+        return true;
+      }
+    return false;
   }
 
   // The layout is read once the edges are shortest with the initial knots; a knot whose
@@ -95,6 +106,10 @@ class KnotRelaxer {
   // largest, and the sum of squares.
   struct Residuals {
     double worst = 0, squares = 0;
+    void add(double r) {
+      worst = std::max(worst, r);
+      squares += r * r;
+    }
   };
 
   KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
@@ -311,11 +326,7 @@ class KnotRelaxer {
   }
   Residuals residuals_around(int k) const {
     Residuals r;
-    for (int j : knots_around(k)) {
-      const double rj = residual(j);
-      r.worst = std::max(r.worst, rj);
-      r.squares += rj * rj;
-    }
+    for (int j : knots_around(k)) r.add(residual(j));
     return r;
   }
   // better(residuals_around(k), before), stopping as soon as the answer is no (both sums only
@@ -323,9 +334,7 @@ class KnotRelaxer {
   bool improves_around(int k, const Residuals& before) const {
     Residuals r;
     for (int j : knots_around(k)) {
-      const double rj = residual(j);
-      r.worst = std::max(r.worst, rj);
-      r.squares += rj * rj;
+      r.add(residual(j));
       if (r.worst >= before.worst && (!lower_sums_ || r.squares >= before.squares)) return false;
     }
     return better(r, before);
@@ -420,21 +429,8 @@ class KnotRelaxer {
   // Tried at every guarded knot about k whose layout the move changed; the ropes' previous
   // polylines go to `exchanged`, for the caller to restore. True if every layout is kept after.
   bool uncross_around(int k, std::vector<std::pair<int, Polyline>>& exchanged) {
-    for (int j : knots_around(k)) {
-      if (!guarded_[j] || layout_kept(j)) continue;
-      bool done = false;
-      for (size_t a = 0; a < incident_[j].size() && !done; ++a)
-        for (size_t b = a + 1; b < incident_[j].size() && !done; ++b) {
-          const int ea = incident_[j][a].edge, eb = incident_[j][b].edge;
-          const Polyline pa = net_.edges[ea].polyline, pb = net_.edges[eb].polyline;
-          done = exchange_prefixes(j, incident_[j][a], incident_[j][b]);
-          if (done) {
-            exchanged.emplace_back(ea, pa);
-            exchanged.emplace_back(eb, pb);
-          }
-        }
-      if (!done) return false;
-    }
+    for (int j : knots_around(k))
+      if (guarded_[j] && !layout_kept(j) && !uncross_at(j, &exchanged)) return false;
     return layouts_kept_around(k);
   }
 
