@@ -87,6 +87,7 @@ Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& 
   Model m;
   milp::Problem& p = m.problem;
   p.maximize = true;
+  p.node_limit = opt.node_limit;
   p.time_limit_s = opt.time_limit_s;
   for (const Candidate& c : net.candidates)
     p.add_variable({0, c.wrong_side_chord && !relax.wrong_side_chords ? 0.0 : 1.0,
@@ -471,13 +472,16 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
     const Model model = build_model(net, clusters, cuts, relax, opt);
     st.variables = static_cast<int>(model.problem.variables.size());
     st.rows = static_cast<int>(model.problem.rows.size());
-    const milp::Solution sol = net.candidates.empty() && model.problem.variables.empty()
-                                   ? milp::Solution{milp::Status::kOptimal, {}, 0, 0, 0, ""}
-                                   : milp::solve(model.problem);
+    milp::Solution sol;
+    if (net.candidates.empty() && model.problem.variables.empty())
+      sol.status = milp::Status::kOptimal;  // nothing to choose
+    else
+      sol = milp::solve(model.problem);
     ++st.rounds;
     st.solve_seconds += sol.seconds;
-    st.status = milp::status_name(sol.status);
+    st.status = sol.limit.empty() ? milp::status_name(sol.status) : "feasible (" + sol.limit + ")";
     st.gap = sol.gap;
+    st.nodes += sol.nodes;
     if (sol.status == milp::Status::kError) {
       failure = {"curve selection: " + sol.message, {}};
       return {};

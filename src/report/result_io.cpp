@@ -212,6 +212,7 @@ json selection_json(const SelectStats& s) {
           {"clusters", s.clusters},             {"variables", s.variables},
           {"rows", s.rows},                     {"rounds", s.rounds},
           {"status", s.status},                 {"gap", s.gap},
+          {"nodes", s.nodes},
           {"solve_seconds", s.solve_seconds},   {"cluster_seconds", s.cluster_seconds},
           {"relaxations", s.relaxations},       {"shared_cap_paths", s.shared_cap_paths},
           {"paired_caps", s.paired_caps},       {"unknotted_crossings", s.unknotted_crossings},

@@ -67,6 +67,38 @@ TEST(Milp, SolvesASmallKnapsack) {
   EXPECT_NEAR(s.x[1] + s.x[3], 2, 1e-9);
 }
 
+// A knapsack whose items all have nearly the same value per weight: branch and bound needs
+// many subproblems to prove its optimum.
+milp::Problem hard_knapsack(long node_limit) {
+  milp::Problem p;
+  p.node_limit = node_limit;
+  p.relative_gap = 0;
+  milp::Row cap{{}, -1e300, 0, "capacity"};
+  for (int i = 0; i < 14; ++i) {
+    const double weight = 1000 + (i * 37) % 101;
+    p.add_variable({0, 1, weight + 0.01 * ((i * 53) % 17), true, "x" + std::to_string(i)});
+    cap.terms.push_back({i, weight});
+    cap.upper += weight / 2;
+  }
+  p.add_row(cap);
+  return p;
+}
+
+TEST(Milp, TheNodeLimitStopsTheSearchTheSameWayEveryTime) {
+  // A count, not a clock, ends the search: the same incumbent on any machine.
+  const milp::Solution a = milp::solve(hard_knapsack(20)), b = milp::solve(hard_knapsack(20));
+  ASSERT_EQ(a.status, milp::Status::kFeasible);
+  EXPECT_EQ(a.limit, "node limit");
+  EXPECT_GE(a.nodes, 20);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.objective, b.objective);
+  // With room to finish, the search proves a better or equal optimum.
+  const milp::Solution full = milp::solve(hard_knapsack(1000000));
+  ASSERT_EQ(full.status, milp::Status::kOptimal);
+  EXPECT_GE(full.objective, a.objective - 1e-9);
+  EXPECT_GT(full.nodes, a.nodes);
+}
+
 TEST(Milp, InfeasibleIsReportedNotAborted) {
   milp::Problem p;
   p.add_variable({0, 1, 1, true, "x"});

@@ -23,7 +23,10 @@ struct SelectOptions {
   int max_clusters = 16;            ///< eq. (9): upper bound for the elbow rule
   bool cluster = true;              ///< eq. (9) on/off
   std::uint64_t seed = 1;           ///< k-means seeding
-  double time_limit_s = 5;          ///< per MILP solve; the best incumbent is kept
+  /// Per MILP solve: branch-and-bound subproblems before the best incumbent is kept. A count,
+  /// not a clock, so that a slower machine selects the same net.
+  long node_limit = 10000;
+  double time_limit_s = 600;        ///< per MILP solve, a guard against a hang only
   int max_cut_rounds = 30;          ///< connectivity cuts
   int port_stride = 5;              ///< seeds per port where curves meet a loop
   /// Prefer the shortest net instead of the longest (eq. 2 negated). Then only constraints
@@ -42,6 +45,7 @@ struct SelectStats {
   double solve_seconds = 0;    ///< in GLPK, all rounds
   double cluster_seconds = 0;  ///< Fréchet distances, MDS, k-means
   double gap = 0;          ///< relative MIP gap of the last solve (0 = optimal)
+  long nodes = 0;          ///< branch-and-bound subproblems, all rounds
   std::string status;      ///< of the last solve
   std::vector<std::string> relaxations;  ///< what had to be relaxed, in order
   int selected = 0;        ///< curves chosen

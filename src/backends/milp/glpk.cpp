@@ -18,14 +18,29 @@ std::mutex g_glpk_lock;    // GLPK's environment is per thread but its hook is g
 
 void on_glpk_error(void*) { std::longjmp(g_jump, 1); }
 
-struct GapProbe {
+struct SearchProbe {
   double gap = 0;
+  long node_limit = 0;
+  long nodes = 0;       // subproblems created so far
+  bool stopped = false; // the node budget ended the search
 };
 
+// Records the gap and stops the search once it has created node_limit subproblems: a count,
+// unlike GLPK's clock, gives the same answer on a slow or busy machine.
 void callback(glp_tree* tree, void* info) {
+  auto* probe = static_cast<SearchProbe*>(info);
   if (glp_ios_reason(tree) == GLP_IBINGO || glp_ios_reason(tree) == GLP_ISELECT) {
     const double g = glp_ios_mip_gap(tree);
-    if (std::isfinite(g)) static_cast<GapProbe*>(info)->gap = g;
+    if (std::isfinite(g)) probe->gap = g;
+  }
+  if (glp_ios_reason(tree) == GLP_ISELECT) {
+    int active = 0, current = 0, total = 0;
+    glp_ios_tree_size(tree, &active, &current, &total);
+    probe->nodes = total;
+    if (total >= probe->node_limit) {
+      probe->stopped = true;
+      glp_ios_terminate(tree);
+    }
   }
 }
 
@@ -42,9 +57,9 @@ int bound_type(double lo, double hi) {
 const char* status_name(Status s) {
   switch (s) {
     case Status::kOptimal: return "optimal";
-    case Status::kFeasible: return "feasible (time limit)";
+    case Status::kFeasible: return "feasible (search limit)";
     case Status::kInfeasible: return "infeasible";
-    case Status::kNoSolution: return "no solution found in time";
+    case Status::kNoSolution: return "no solution found within the search limit";
     case Status::kError: return "error";
   }
   return "error";
@@ -71,6 +86,7 @@ void check(const Problem& p) {
     }
   }
   if (!(p.time_limit_s > 0)) throw std::invalid_argument("MILP time limit must be positive");
+  if (p.node_limit < 1) throw std::invalid_argument("MILP node limit must be at least 1");
 }
 
 Solution solve(const Problem& p) {
@@ -89,7 +105,8 @@ Solution solve(const Problem& p) {
       ar.push_back(a);
     }
   sol.x.resize(n);
-  GapProbe probe;
+  SearchProbe probe;
+  probe.node_limit = p.node_limit;
   glp_prob* lp = nullptr;
   glp_term_out(GLP_OFF);
   glp_error_hook(on_glpk_error, nullptr);
@@ -127,22 +144,27 @@ Solution solve(const Problem& p) {
   const int rc = glp_intopt(lp, &parm);
   const int status = glp_mip_status(lp);
   if (status == GLP_OPT || status == GLP_FEAS) {
-    sol.status = (rc == 0 && status == GLP_OPT) ? Status::kOptimal : Status::kFeasible;
+    // GLP_EMIPGAP: the incumbent is within relative_gap of the bound, optimal as asked.
+    const bool optimal = (rc == 0 && status == GLP_OPT) || rc == GLP_EMIPGAP;
+    sol.status = optimal ? Status::kOptimal : Status::kFeasible;
     sol.objective = glp_mip_obj_val(lp);
     for (int j = 0; j < n; ++j) sol.x[j] = glp_mip_col_val(lp, j + 1);
-    sol.gap = sol.status == Status::kOptimal ? 0.0 : probe.gap;
+    sol.gap = status == GLP_OPT ? 0.0 : probe.gap;
+    if (sol.status == Status::kFeasible) sol.limit = probe.stopped ? "node limit" : "time limit";
   } else if (status == GLP_NOFEAS || rc == GLP_ENOPFS) {
     sol.status = Status::kInfeasible;
     sol.message = "no integer solution satisfies the constraints";
-  } else if (rc == GLP_ETMLIM) {
+  } else if (rc == GLP_ESTOP || rc == GLP_ETMLIM) {
     sol.status = Status::kNoSolution;
-    sol.message = "time limit reached before any integer solution";
+    sol.message = rc == GLP_ESTOP ? "node limit reached before any integer solution"
+                                  : "time limit reached before any integer solution";
   } else {
     sol.status = Status::kError;
     sol.message = "glp_intopt returned " + std::to_string(rc);
   }
   glp_delete_prob(lp);
   glp_error_hook(nullptr, nullptr);
+  sol.nodes = probe.nodes;
   sol.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;
 }

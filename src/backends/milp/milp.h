@@ -26,7 +26,12 @@ struct Problem {
   std::vector<Variable> variables;
   std::vector<Row> rows;
   bool maximize = true;
-  double time_limit_s = 20;
+  /// Branch-and-bound subproblems GLPK may create before it stops with its incumbent: the
+  /// search limit that keeps results the same on any machine.
+  long node_limit = 20000;
+  /// A guard against a hang only, set well above what node_limit takes: a clock makes the
+  /// result depend on the machine.
+  double time_limit_s = 600;
   double relative_gap = 1e-4;
 
   int add_variable(Variable v) {
@@ -43,7 +48,9 @@ struct Solution {
   Status status = Status::kError;
   std::vector<double> x;
   double objective = 0;
-  double gap = 0;       ///< relative gap of the incumbent when the time limit stopped the search
+  double gap = 0;       ///< relative gap of the incumbent when a limit stopped the search
+  std::string limit;    ///< "node limit" or "time limit" when one stopped the search (kFeasible)
+  long nodes = 0;       ///< branch-and-bound subproblems created
   double seconds = 0;
   std::string message;  ///< why, for kError / kInfeasible
 };
