@@ -119,10 +119,10 @@ class KnotRelaxer {
   // surface and friction have taken their share (the way the net slides, shortening it), by
   // a Newton-sized step; if that leaves it no better balanced (a knot sliding off a convex
   // part), against it — the tied net is then balanced a little uphill — and, in the second
-  // phase of the rule for keeping a move (accept_lower_sums), across it. Steps are halved until
-  // the residuals at k and its neighbours go down (`better`) without crossing the object, knots
-  // passing into each other, a guarded layout changing (after uncrossing side-by-side ropes),
-  // or the net growing longer than it started.
+  // phase of the rule for keeping a move (accept_lower_sums), across it (off the surface, both
+  // ways across). Steps are halved until the residuals at k and its neighbours go down
+  // (`better`) without crossing the object, knots passing into each other, a guarded layout
+  // changing (after uncrossing side-by-side ropes), or the net growing longer than it started.
   bool move_knot(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
@@ -159,6 +159,11 @@ class KnotRelaxer {
     const Vec3 across = normal.cross(newton);
     std::vector<Vec3> directions = {newton, -newton};
     if (lower_sums_) directions.insert(directions.end(), {across, -across});
+    // A knot off the surface may move in space: the third direction of the frame too.
+    if (lower_sums_ && !stays_on && across.norm() > 1e-12) {
+      const Vec3 third = newton.cross(across).normalized() * newton.norm();
+      directions.insert(directions.end(), {third, -third});
+    }
     for (const Vec3& direction : directions) {
       Vec3 step = direction;
       for (int attempt = 0; attempt < 6 && step.norm() > 1e-9; ++attempt, step *= 0.5) {
