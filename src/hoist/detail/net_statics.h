@@ -284,6 +284,19 @@ class NetStatics {
     return {best, -1};
   }
 
+  // A touchdown stands for the rope beyond it, up to half a statics spacing on (towards arc
+  // `toward`), as a rope point does: where a piece in the air lands on an edge of the object and
+  // the rope goes on over it, the faces beyond bear on it too.
+  void add_stretch_contact(int e, double from, double toward, std::vector<Vec3>& reactions) const {
+    const Polyline& line = net_.edges[e].polyline;
+    const std::vector<double>& arcs = arcs_[e];
+    const double lo = std::min(from, toward), hi = std::max(from, toward);
+    const double reach = 0.5 * opt_.statics_spacing;
+    for (size_t i = 1; i + 1 < line.size(); ++i)
+      if (arcs[i] >= lo && arcs[i] <= hi && std::abs(arcs[i] - from) <= reach)
+        add_contact(line[i], line[i + 1] - line[i - 1], reactions);
+  }
+
   // `positions` holds the nodes' positions and grows with the network.
   void add_edge_members(int e, const AnchorPair& pair, const std::array<Tent, 2>& tents,
                         const std::array<Vec3, 2>& sling, int knots, CableNetwork& cn, std::vector<Vec3>& positions,
@@ -309,6 +322,7 @@ class NetStatics {
       if (std::abs(down.arc - toward) < 1e-12 || std::abs(down.arc - at) < 1e-12) continue;
       CableNode node;
       add_contact(points[0], Vec3::Zero(), node.reactions);
+      add_stretch_contact(e, down.arc, toward, node.reactions);
       added.push_back({down.arc, static_cast<int>(cn.nodes.size())});
       cn.nodes.push_back(node);
       positions.push_back(points[0]);
@@ -336,6 +350,7 @@ class NetStatics {
         if (std::abs(down[side].arc - (side ? hi : lo)) < 1e-12) continue;  // touches down at a stop
         CableNode node;
         add_contact(points[side], points[1] - points[0], node.reactions);
+        add_stretch_contact(e, down[side].arc, side ? hi : lo, node.reactions);
         added.push_back({down[side].arc, static_cast<int>(cn.nodes.size())});
         cn.nodes.push_back(node);
         positions.push_back(points[side]);
