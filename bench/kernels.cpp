@@ -35,7 +35,7 @@ const Input& input() {
     RunOptions o;
     o.stop_after = Stage::kSelect;
     i.run = run_pipeline(load_input("shape:sphere"), "shape:sphere", o);
-    i.tighten.rope_radius = rope_radius_unit(i.run.intake, o);
+    i.tighten.rope_radius = rope_clearance_unit(i.run.intake, o);
     i.tight = tighten_net(i.run.intake.surface, *i.run.net, i.tighten).graph;
     const Vec3 up = i.run.intake.up, cog = i.run.intake.center_of_gravity;
     double top = -1e300;

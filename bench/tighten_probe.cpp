@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   const RawMesh raw = load_input(argv[1]);
   RunResult r = run_pipeline(raw, argv[1], o);
   TightenOptions to;
-  to.rope_radius = rope_radius_unit(r.intake, o);
+  to.rope_radius = rope_clearance_unit(r.intake, o);
   if (argc > 2) to.max_rounds = std::atoi(argv[2]);
   if (argc > 3) to.friction = std::atof(argv[3]);
   if (argc > 4) to.tension_ratio = std::atof(argv[4]);

@@ -1,6 +1,7 @@
 // Stage order, timing and stop-after (DESIGN §1, §5).
 #include "ropenet/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "ropenet/core/errors.h"
@@ -38,6 +39,10 @@ KeyLoopsOptions loops_options(const RunOptions& o) {
 double rope_radius_unit(const IntakeResult& intake, const RunOptions& options) {
   const double radius_m = options.rope_diameter_mm / 2000.0;
   return radius_m / intake.meters_per_unit * intake.frame.scale;
+}
+
+double rope_clearance_unit(const IntakeResult& intake, const RunOptions& options) {
+  return std::max(rope_radius_unit(intake, options), kClearanceFloor * mean_edge_length(intake.surface));
 }
 
 namespace {
@@ -81,7 +86,7 @@ void plan_hoist_stage(RunResult& result, const RunOptions& options, Progress* pr
   ho.lift_height = options.lift_height;
   ho.friction = options.friction;
   ho.threads = options.threads;
-  ho.rope_radius = rope_radius_unit(result.intake, options);
+  ho.rope_radius = rope_clearance_unit(result.intake, options);
   ho.meters_per_unit = result.intake.meters_per_unit / result.intake.frame.scale;
   HoistResult h = plan_hoist(result.intake.surface, *result.net, result.intake.center_of_gravity, result.intake.up,
                              result.intake.mass_kg, ho);
@@ -151,7 +156,7 @@ void curves_stage(const RunOptions& options, Progress* progress, RunResult& resu
 
 void select_stage(const RunOptions& options, Progress* progress, RunResult& result) {
   SelectOptions so;
-  so.rope_radius = rope_radius_unit(result.intake, options);
+  so.rope_radius = rope_clearance_unit(result.intake, options);
   so.k1 = options.k1;
   so.k2 = options.k2;
   so.seed = options.seed;
@@ -170,7 +175,7 @@ void select_stage(const RunOptions& options, Progress* progress, RunResult& resu
 
 void tighten_stage(const RunOptions& options, Progress* progress, RunResult& result) {
   TightenOptions to;
-  to.rope_radius = rope_radius_unit(result.intake, options);
+  to.rope_radius = rope_clearance_unit(result.intake, options);
   to.friction = options.friction;
   TightenResult t = tighten_net(result.intake.surface, *result.net, to);
   if (progress) {

@@ -59,6 +59,13 @@ struct RunResult {
 /// The rope's radius in the unit frame.
 double rope_radius_unit(const IntakeResult& intake, const RunOptions& options);
 
+/// The clearance the rope's centre line keeps from the surface (unit frame): the rope's radius,
+/// but at least kClearanceFloor of the surface's mean edge length. A rope much thinner than the
+/// mesh's triangles cannot be drawn closer than the sag of its chords across them: dragged, its
+/// chords cut the surface between their points, and no knot can move.
+double rope_clearance_unit(const IntakeResult& intake, const RunOptions& options);
+inline constexpr double kClearanceFloor = 0.2;
+
 /// Reads `path` ("shape:NAME" builds a built-in object). Throws InputError.
 RawMesh load_input(const std::string& path);
 

@@ -362,6 +362,7 @@ json result_json(const RunResult& r) {
                        {"min_edge_length_unit", t.min_edge_length}, {"touching_edges", t.touching_edges},
                        {"friction", t.friction},                {"knot_size_unit", t.knot_size},
                        {"rope_radius_unit", rope_radius_unit(r.intake, r.options)},
+                       {"clearance_unit", rope_clearance_unit(r.intake, r.options)},
                        {"converged", t.converged},              {"layout_kept", t.layout_kept},
                        {"tightness_max", t.tightness_max},      {"tightness_min", t.tightness_min},
                        {"tightness_mean", t.tightness_mean},    {"tightness_edges", t.tightness_edges},
@@ -539,6 +540,7 @@ LoadedResult load_result_folder(const std::string& dir) {
       out.tension_ratio = j["tightening"].value("tension_ratio", 1.0);
       out.min_edge_length_unit = j["tightening"].value("min_edge_length_unit", 0.0);
       out.rope_radius_unit = j["tightening"].value("rope_radius_unit", 0.0);
+      out.clearance_unit = j["tightening"].value("clearance_unit", out.rope_radius_unit);
     }
     const std::string surface = j.value("surface", std::string("surface.obj"));
     out.surface = read_surface((fs::path(dir) / surface).string());

@@ -252,7 +252,7 @@ void check_balance(Context& c) {
   }
   // The tightening's own model (docs/design-notes.md): rope clearance r, Coulomb friction μ
   // where the rope touches, knots judged over their size.
-  const double contact = std::max(c.opt.on_surface_unit, c.result.rope_radius_unit + 1e-3);
+  const double contact = std::max(c.opt.on_surface_unit, c.result.clearance_unit + 1e-3);
   const double mu = c.result.friction, reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;
   double worst = 0;
   int worst_knot = -1;

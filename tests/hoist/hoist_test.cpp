@@ -233,7 +233,7 @@ TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
   opt.stop_after = Stage::kTighten;
   const RunResult r = run_pipeline(load_input("shape:dumbbell"), "shape:dumbbell", opt);
   HoistOptions ho;
-  ho.rope_radius = rope_radius_unit(r.intake, opt);
+  ho.rope_radius = rope_clearance_unit(r.intake, opt);
   std::vector<HoistResult> plans;
   for (int threads : {1, 2, 3}) {
     ho.threads = threads;

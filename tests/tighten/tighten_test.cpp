@@ -229,7 +229,9 @@ TEST(Tighten, BalancedNetsPassValidate) {
                                            "shape:mug", testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
                                            testing::mesh_path("torus.obj"), "shape:table",
                                            // Touching knots, judged as one by the stage and by validate:
-                                           testing::mesh_path("hammer.obj")};
+                                           testing::mesh_path("hammer.obj"),
+                                           // A rope 1/20 of the mesh's triangles (the clearance floor):
+                                           testing::mesh_path("alligator.obj")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;
@@ -245,6 +247,28 @@ TEST(Tighten, BalancedNetsPassValidate) {
     const ValidationReport report = validate_result(load_result_folder(dir));
     EXPECT_TRUE(report.ok()) << report.text();
   }
+}
+
+TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
+  // A 0.1 mm rope on the built-in dumbbell is 1/400 of its triangles: drawn at its radius, every
+  // dragged rope's chords cut the surface between their points, no knot could move and the net
+  // stopped at a residual of 0.10. The centre line keeps at least a fifth of the mean edge.
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  opt.rope_diameter_mm = 0.1;
+  const RunResult r = run_pipeline(load_input("shape:dumbbell"), "shape:dumbbell", opt);
+  const double clearance = rope_clearance_unit(r.intake, opt);
+  EXPECT_GT(clearance, 10 * rope_radius_unit(r.intake, opt));
+  EXPECT_NEAR(clearance, kClearanceFloor * mean_edge_length(r.intake.surface), 1e-12);
+  ASSERT_TRUE(r.tightening.has_value());
+  EXPECT_TRUE(r.tightening->converged);
+  EXPECT_TRUE(r.tightening->layout_kept);
+  EXPECT_LE(r.tightening->max_residual, 0.02);
+  EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
+  const std::string dir = testing::scratch_dir("tighten") + "/thin";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
 }
 
 }  // namespace

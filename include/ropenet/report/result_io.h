@@ -46,7 +46,8 @@ struct LoadedResult {
   double knot_size_unit = 0;        ///< tightening's knot size (0: read directions at once)
   double tension_ratio = 1;         ///< tied-net balance: least tension over the largest at a knot
   double min_edge_length_unit = 0;  ///< edges this short (× kTouchBand) are knots touching
-  double rope_radius_unit = 0;      ///< the rope's clearance from the surface
+  double rope_radius_unit = 0;      ///< the rope's radius
+  double clearance_unit = 0;        ///< the centre line's clearance from the surface (≥ the radius)
 
   bool completed_stage(const std::string& stage) const;
 };
