@@ -210,6 +210,22 @@ TEST(SolveQp, InfeasibleReportsHowFarItGot) {
   EXPECT_NEAR(r.x[1], 0, 1e-6);
 }
 
+TEST(SolveQp, APhaseOneShortOfItsLastDigitsStillDecidesAClearCase) {
+  // The same problem with a tolerance no run can reach: phase 1 stalls at the limit of double
+  // precision, far closer than needed to tell a residual of 1/3 from zero.
+  MatrixXd A(2, 2);
+  A << 1, 1, 1, -1;
+  QpOptions options;
+  options.tolerance = 1e-30;
+  const QpResult r = solve_qp(make_qp(A, vec({1, 3}), vec({1, 1}), vec({0, 0})), options);
+  EXPECT_EQ(r.status, QpStatus::kInfeasible);
+  EXPECT_GE(r.equality_residual, 1.0 / 3 - 1e-9);
+  // A feasible problem at that tolerance is no verdict of infeasibility.
+  MatrixXd B(1, 2);
+  B << 1, 1;
+  EXPECT_NE(solve_qp(make_qp(B, vec({1}), vec({1, 1}), vec({0, 0})), options).status, QpStatus::kInfeasible);
+}
+
 TEST(SolveQp, ContradictoryDuplicateRowsAreInfeasible) {
   MatrixXd A(2, 2);
   A << 1, 1, 1, 1;

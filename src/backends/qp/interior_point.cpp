@@ -18,7 +18,8 @@
 //  2. Otherwise the QP is infeasible or ρ was too small. Phase 1, min Σ(s⁺ + s⁻) with x free of
 //     cost, is a feasible and bounded LP, which the same method solves reliably; its optimum is
 //     the least residual any x ≥ 0 achieves. Above the feasibility tolerance: kInfeasible,
-//     with that x.
+//     with that x. (A phase 1 that ends on the iteration limit within 1e-5 of optimality with a
+//     residual above 1e-3 decides too: a degenerate LP can creep for its last digits.)
 //  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³,
 //     then × 10⁶.
 // The verdicts agreed with GLPK's simplex on all of ~2700 cable-statics problems (the generator
@@ -59,6 +60,8 @@ constexpr double kDivergence = 1e12;          // |v| beyond this: the objective 
 constexpr double kBlowUp = 1e6;               // error this far above the best: rounding rules
 constexpr double kNearlyConverged = 100;      // × tolerance: converged as far as rounding lets
 constexpr int kPatience = 5;                  // iterations without halving such an error: stop
+constexpr double kVerdictError = 1e-5;        // phase 1 this close decides ...
+constexpr double kClearlyInfeasible = 1e-3;   // ... a residual this large (relative to max |b|)
 
 double pow2_near(double s) { return std::exp2(std::round(std::log2(s))); }
 double max_abs(const VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
@@ -231,7 +234,7 @@ struct Iterate {
   VectorXd v, y, z;  // primal, equality multipliers, bound multipliers
 };
 
-enum class PhaseEnd { kConverged, kIterationLimit, kStalled, kDiverged };
+enum class PhaseEnd { kConverged, kIterationLimit, kStalled, kDiverged, kClearlyInfeasible };
 
 struct PhaseOutcome {
   Iterate at;                // the best iterate
@@ -317,7 +320,11 @@ double optimality_error(const Phase& p, const Iterate& it, const Residuals& r) {
 
 /// One interior-point run from Mehrotra's starting point. Returns the best iterate seen (by
 /// optimality_error): when rounding takes over near the end, later iterates can get worse.
-PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& options) {
+/// `row_weight` (phase 1 only): the factor per row that turns a scaled residual of A x = b into
+/// the caller's relative one; once the run is within kVerdictError of optimal and that exceeds
+/// kClearlyInfeasible, the verdict is clear and the run stops there.
+PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& options,
+                       const VectorXd* row_weight = nullptr) {
   PhaseOutcome out;
   Iterate it = starting_point(p, normal);
   const double size = p.size();
@@ -337,6 +344,10 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     if (error < 0.5 * out.error) best_at = k;  // progress
     if (error < out.error) out.error = error, out.at = it;
     if (error <= options.tolerance) return stop(PhaseEnd::kConverged);
+    if (row_weight && error <= kVerdictError) {
+      const VectorXd unmet = (*p.A * it.v.head(p.n()) - *p.b).cwiseProduct(*row_weight);
+      if (max_abs(unmet) >= kClearlyInfeasible) return stop(PhaseEnd::kClearlyInfeasible);
+    }
     if (max_abs(it.v) > kDivergence) return stop(PhaseEnd::kDiverged);
     if (k >= options.max_iterations) return stop(PhaseEnd::kIterationLimit);
     const bool endgame = out.error <= kNearlyConverged * options.tolerance;
@@ -429,8 +440,8 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
     PhaseEnd end;
     QpResult result;
   };
-  auto run = [&](const Phase& phase) {
-    PhaseOutcome out = run_phase(phase, normal, options);
+  auto run = [&](const Phase& phase, const VectorXd* row_weight = nullptr) {
+    PhaseOutcome out = run_phase(phase, normal, options, row_weight);
     iterations += out.iterations;
     Attempt a{out.end, unscale(problem, s, out)};
     a.result.iterations = iterations;
@@ -446,9 +457,16 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   Attempt attempt = run(elastic_phase(s, kRho));
   if (solved(attempt)) return attempt.result;
 
-  // 2. Phase 1: the least residual any x ≥ 0 achieves.
-  Attempt least = run(phase_one(s));
-  if (least.end == PhaseEnd::kConverged &&
+  // 2. Phase 1: the least residual any x ≥ 0 achieves. An LP with a degenerate optimum can
+  // creep for the last digits to the iteration limit; once it is close (error ≤ kVerdictError)
+  // with a residual far above the tolerance (≥ kClearlyInfeasible), the least residual, short
+  // of the iterate's by no more than about the error, is too: infeasible, and it stops there.
+  const VectorXd row_weight = (s.beta / std::max(1.0, max_abs(problem.b))) * s.row.cwiseInverse();
+  Attempt least = run(phase_one(s), &row_weight);
+  const bool clear = least.end == PhaseEnd::kClearlyInfeasible ||
+                     (least.result.optimality_error <= kVerdictError &&
+                      least.result.equality_residual >= kClearlyInfeasible);
+  if ((least.end == PhaseEnd::kConverged || clear) &&
       least.result.equality_residual > options.feasibility_tolerance) {
     least.result.status = QpStatus::kInfeasible;
     least.result.y.setZero();
