@@ -198,7 +198,10 @@ TEST(HoistPlan, EveryCandidatePairMeetsTheRiggingRules) {
 // The objects whose nets get a plan today (docs/benchmarks.md lists the others and why not),
 // at 100 kg on the default 10 mm nylon.
 TEST(HoistPlan, PlansOnBalancedNetsHoldAndPassValidate) {
-  for (const std::string input : {"shape:sphere", "shape:capsule", "shape:dumbbell", "shape:torus"}) {
+  // The sphere model's slings pull across its ropes: it holds only since a pressed-on V's
+  // pieces run as shortest ropes to the edge's knots (before, no pair of it held).
+  for (const std::string input : {std::string("shape:sphere"), std::string("shape:capsule"), std::string("shape:dumbbell"),
+                                  std::string("shape:torus"), testing::mesh_path("sphere.obj")}) {
     SCOPED_TRACE(input);
     RunOptions opt;
     opt.mass_kg = 100;

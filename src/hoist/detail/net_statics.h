@@ -297,6 +297,43 @@ class NetStatics {
         add_contact(line[i], line[i + 1] - line[i - 1], reactions);
   }
 
+  // Edge e's polyline from arc `from` to arc `to` (either way round), its ends interpolated.
+  Polyline stretch_of(int e, double from, double to) const {
+    const Polyline& line = net_.edges[e].polyline;
+    const std::vector<double>& arcs = arcs_[e];
+    Polyline out = {point_at_arc_length(line, from)};
+    const double lo = std::min(from, to), hi = std::max(from, to);
+    Polyline inner;
+    for (size_t i = 0; i < line.size(); ++i)
+      if (arcs[i] > lo && arcs[i] < hi) inner.push_back(line[i]);
+    if (from > to) std::reverse(inner.begin(), inner.end());
+    out.insert(out.end(), inner.begin(), inner.end());
+    out.push_back(point_at_arc_length(line, to));
+    return out;
+  }
+
+  // Rope points every ~statics_spacing along a piece that replaces the edge from arc `from` to
+  // arc `to` (ends excluded), each with the contact of its stretch; their arcs are spread over
+  // (from, to) in proportion, which orders them among the edge's stops.
+  void add_piece_points(const Polyline& piece, double from, double to, CableNetwork& cn, std::vector<Vec3>& positions,
+                        std::vector<Stop>& added) const {
+    const double length = polyline_length(piece), h = opt_.statics_spacing;
+    const int count = static_cast<int>(std::floor(length / h));
+    for (int k = 1; k <= count; ++k) {
+      const double s = length * k / (count + 1);
+      CableNode node;
+      double arc = 0;
+      for (size_t i = 1; i + 1 < piece.size(); ++i) {
+        arc += (piece[i] - piece[i - 1]).norm();
+        if (std::abs(arc - s) <= 0.5 * length / (count + 1)) add_contact(piece[i], piece[i + 1] - piece[i - 1], node.reactions);
+      }
+      if (node.reactions.empty()) continue;  // in the air: the chord is straight there anyway
+      added.push_back({from + (to - from) * s / length, static_cast<int>(cn.nodes.size())});
+      cn.nodes.push_back(node);
+      positions.push_back(point_at_arc_length(piece, s));
+    }
+  }
+
   // `positions` holds the nodes' positions and grows with the network.
   void add_edge_members(int e, const AnchorPair& pair, const std::array<Tent, 2>& tents,
                         const std::array<Vec3, 2>& sling, int knots, CableNetwork& cn, std::vector<Vec3>& positions,
@@ -332,7 +369,29 @@ class NetStatics {
       if (anchor < 0 || anchor > 1) continue;
       const double lo = stops[j - 1].arc, hi = stops[j + 1].arc, at = stops[j].arc;
       if (tents[anchor].on_surface) {
-        clear.push_back({at - 0.25 * opt_.statics_spacing, at + 0.25 * opt_.statics_spacing});
+        if (tents[anchor].offset.norm() <= 0) {
+          clear.push_back({at - 0.25 * opt_.statics_spacing, at + 0.25 * opt_.statics_spacing});
+          continue;
+        }
+        // A sling that pulls the rope along the surface drags it sideways until the edge runs
+        // as two shortest ropes from the displaced anchor to its neighbouring stops: on the
+        // object they need no friction, and the sideways pull goes to the stops.
+        const double reach = std::min(at - lo, hi - at);
+        const Vec3 apex = onto_offset(dist_, pair.anchors[anchor].position +
+                                                 std::tan(tents[anchor].beta) * reach * tents[anchor].offset.normalized(),
+                                      opt_.rope_radius);
+        positions[stops[j].node] = apex;
+        clear.push_back({lo, hi});
+        for (int side = 0; side < 2; ++side) {
+          const double from = side ? hi : lo;
+          Polyline piece = stretch_of(e, from, at);
+          piece.back() = apex;
+          ShortenOptions so;
+          so.clearance = opt_.rope_radius;
+          so.spacing = std::max(1e-3, 0.2 * opt_.statics_spacing);
+          shorten_between_fixed_ends(dist_, piece, so);
+          add_piece_points(piece, from, at, cn, positions, added);
+        }
         continue;
       }
       const Vec3 foot = pair.anchors[anchor].position;
