@@ -18,8 +18,8 @@
 //  2. Otherwise the QP is infeasible or ρ was too small. Phase 1, min Σ(s⁺ + s⁻) with x free of
 //     cost, is a feasible and bounded LP, which the same method solves reliably; its optimum is
 //     the least residual any x ≥ 0 achieves. Above the feasibility tolerance: kInfeasible,
-//     with that x. (A phase 1 that ends on the iteration limit within 1e-5 of optimality with a
-//     residual above 1e-3 decides too: a degenerate LP can creep for its last digits.)
+//     with that x. (A phase 1 within 1e-5 of optimality with a residual above 1e-3 decides
+//     there: a degenerate LP can creep for its last digits to the iteration limit.)
 //  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³,
 //     then × 10⁶.
 // The verdicts agreed with GLPK's simplex on all of ~2700 cable-statics problems (the generator
@@ -463,10 +463,7 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   // of the iterate's by no more than about the error, is too: infeasible, and it stops there.
   const VectorXd row_weight = (s.beta / std::max(1.0, max_abs(problem.b))) * s.row.cwiseInverse();
   Attempt least = run(phase_one(s), &row_weight);
-  const bool clear = least.end == PhaseEnd::kClearlyInfeasible ||
-                     (least.result.optimality_error <= kVerdictError &&
-                      least.result.equality_residual >= kClearlyInfeasible);
-  if ((least.end == PhaseEnd::kConverged || clear) &&
+  if ((least.end == PhaseEnd::kConverged || least.end == PhaseEnd::kClearlyInfeasible) &&
       least.result.equality_residual > options.feasibility_tolerance) {
     least.result.status = QpStatus::kInfeasible;
     least.result.y.setZero();

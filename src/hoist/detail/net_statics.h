@@ -247,8 +247,7 @@ class NetStatics {
       p.position = point_at_arc_length(line, p.arc);
       const double lo = 0.5 * (p.arc + (k == 0 ? 0.0 : at[k - 1]));
       const double hi = 0.5 * (p.arc + (k + 1 == at.size() ? length : at[k + 1]));
-      for (size_t i = 1; i + 1 < line.size(); ++i)
-        if (arc[i] >= lo && arc[i] <= hi) add_contact(line[i], line[i + 1] - line[i - 1], p.reactions);
+      add_contact_between(e, lo, hi, p.reactions);
       if (!p.reactions.empty()) out.push_back(std::move(p));
     }
     return out;
@@ -284,17 +283,21 @@ class NetStatics {
     return {best, -1};
   }
 
+  // The contact of edge e's interior polyline points with arcs in [lo, hi].
+  void add_contact_between(int e, double lo, double hi, std::vector<Vec3>& reactions) const {
+    const Polyline& line = net_.edges[e].polyline;
+    const std::vector<double>& arcs = arcs_[e];
+    for (size_t i = 1; i + 1 < line.size(); ++i)
+      if (arcs[i] >= lo && arcs[i] <= hi) add_contact(line[i], line[i + 1] - line[i - 1], reactions);
+  }
+
   // A touchdown stands for the rope beyond it, up to half a statics spacing on (towards arc
   // `toward`), as a rope point does: where a piece in the air lands on an edge of the object and
   // the rope goes on over it, the faces beyond bear on it too.
   void add_stretch_contact(int e, double from, double toward, std::vector<Vec3>& reactions) const {
-    const Polyline& line = net_.edges[e].polyline;
-    const std::vector<double>& arcs = arcs_[e];
-    const double lo = std::min(from, toward), hi = std::max(from, toward);
     const double reach = 0.5 * opt_.statics_spacing;
-    for (size_t i = 1; i + 1 < line.size(); ++i)
-      if (arcs[i] >= lo && arcs[i] <= hi && std::abs(arcs[i] - from) <= reach)
-        add_contact(line[i], line[i + 1] - line[i - 1], reactions);
+    add_contact_between(e, std::max(std::min(from, toward), from - reach), std::min(std::max(from, toward), from + reach),
+                        reactions);
   }
 
   // Edge e's polyline from arc `from` to arc `to` (either way round), its ends interpolated.
@@ -317,16 +320,15 @@ class NetStatics {
   // (from, to) in proportion, which orders them among the edge's stops.
   void add_piece_points(const Polyline& piece, double from, double to, CableNetwork& cn, std::vector<Vec3>& positions,
                         std::vector<Stop>& added) const {
-    const double length = polyline_length(piece), h = opt_.statics_spacing;
+    std::vector<double> arcs(piece.size(), 0.0);
+    for (size_t i = 1; i < piece.size(); ++i) arcs[i] = arcs[i - 1] + (piece[i] - piece[i - 1]).norm();
+    const double length = arcs.back(), h = opt_.statics_spacing;
     const int count = static_cast<int>(std::floor(length / h));
     for (int k = 1; k <= count; ++k) {
       const double s = length * k / (count + 1);
       CableNode node;
-      double arc = 0;
-      for (size_t i = 1; i + 1 < piece.size(); ++i) {
-        arc += (piece[i] - piece[i - 1]).norm();
-        if (std::abs(arc - s) <= 0.5 * length / (count + 1)) add_contact(piece[i], piece[i + 1] - piece[i - 1], node.reactions);
-      }
+      for (size_t i = 1; i + 1 < piece.size(); ++i)
+        if (std::abs(arcs[i] - s) <= 0.5 * length / (count + 1)) add_contact(piece[i], piece[i + 1] - piece[i - 1], node.reactions);
       if (node.reactions.empty()) continue;  // in the air: the chord is straight there anyway
       added.push_back({from + (to - from) * s / length, static_cast<int>(cn.nodes.size())});
       cn.nodes.push_back(node);
