@@ -47,11 +47,20 @@ std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budge
   return out;
 }
 
+// Which of `count` pairs may have their loaded shape found, if the unmoved net cannot hold
+// them: all, or an even thinning (deterministic) past the budget — a form costs 5–30 ms.
+std::vector<char> pairs_to_form_find(size_t count, int budget) {
+  std::vector<char> out(count, 0);
+  const size_t take = std::min(count, static_cast<size_t>(std::max(budget, 0)));
+  for (size_t k = 0; k < take; ++k) out[k * count / take] = 1;
+  return out;
+}
+
 // The statics of every pair, on `threads` threads (0: all cores); each pair's time is appended
 // to `ms` in list order.
 std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs,
-                                     const Vec3& lift, const Vec3& up, double weight, int threads,
-                                     std::vector<double>& ms) {
+                                     const std::vector<char>& form_find, const Vec3& lift, const Vec3& up, double weight,
+                                     int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
   std::vector<double> took(pairs.size(), 0.0);
   const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
@@ -59,7 +68,7 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
   auto work = [&](int t) {
     for (size_t i = t; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight);
+      out[i] = model.solve(*pairs[i], lift, up, weight, form_find[i]);
       took[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };
@@ -142,13 +151,16 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     Best here;
     const std::vector<const AnchorPair*> pairs = pairs_to_solve(set, opt.max_pairs_solved - st.solved_pairs);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<PairStatics> solved = solve_pairs(model, pairs, lift, up, weight, opt.threads, pair_ms);
+    const std::vector<char> form_find =
+        pairs_to_form_find(pairs.size(), opt.form_finding ? opt.max_pairs_form_found - st.form_found_pairs : 0);
+    std::vector<PairStatics> solved = solve_pairs(model, pairs, form_find, lift, up, weight, opt.threads, pair_ms);
     solving_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {
       const AnchorPair* pair = pairs[i];
       PairStatics& s = solved[i];
       ++st.solved_pairs;
+      st.form_found_pairs += s.form_found;
       if (!s.feasible) continue;
       ++st.feasible_pairs;
       const double worst = max_of(s.edge_max_tension) / area;

@@ -135,6 +135,7 @@ json hoist_stats_json(const HoistStats& s) {
           {"candidate_anchors", s.candidate_anchors},
           {"candidate_pairs", s.candidate_pairs},
           {"solved_pairs", s.solved_pairs},
+          {"form_found_pairs", s.form_found_pairs},
           {"feasible_pairs", s.feasible_pairs},
           {"safe_pairs", s.safe_pairs},
           {"median_pair_ms", s.median_pair_ms},

@@ -24,6 +24,8 @@ struct HoistOptions {
   std::vector<double> other_heights = {0.2, 0.1, 0.05, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0};
   double friction = 0.3;          ///< μ between the rope (knots, anchors, edges) and the object
   double statics_spacing = 0.1;   ///< unit frame: rope points of the statics along each edge
+  bool form_finding = true;       ///< find the loaded shape where the unmoved net cannot hold
+  int max_pairs_form_found = 100; ///< of the solved pairs, at most this many (an even thinning)
   double rope_radius = 0.005;     ///< unit frame: contact is within this + 1e-3 of the surface
   double meters_per_unit = 1;     ///< metres per unit-frame length
   int threads = 0;                ///< for the pairs' statics (0: all cores); the plan does not depend on it
@@ -36,6 +38,7 @@ struct HoistStats {
   double lift_height = 0;             ///< the one used
   int samples = 0, candidate_anchors = 0, candidate_pairs = 0;
   int solved_pairs = 0, feasible_pairs = 0, safe_pairs = 0;
+  int form_found_pairs = 0;  ///< pairs the unmoved net could not hold whose loaded shape was found
   double median_pair_ms = 0, pairs_per_second = 0;
   double stress_limit_pa = 0, working_stress_pa = 0;  ///< λ, and breaking stress / design factor
   double working_load_n = 0;                          ///< per rope
@@ -59,6 +62,7 @@ struct PairStatics {
   std::vector<double> edge_max_tension;
   double max_residual = 0;  ///< newtons
   int iterations = 0;
+  bool form_found = false;  ///< the unmoved net could not hold, so its loaded shape was sought
 };
 
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "hoist/detail/form_finding.h"
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/cable_statics.h"
@@ -54,7 +56,8 @@ class NetStatics {
     return s[0] > 0 && s[1] > 0;
   }
 
-  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight) const {
+  // `form_find`: where the unmoved net cannot hold, find the loaded shape and judge that.
+  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight, bool form_find = true) const {
     PairStatics out;
     std::array<Vec3, 2> sling;
     for (int i = 0; i < 2; ++i) sling[i] = (lift - pair.anchors[i].position).normalized();
@@ -85,7 +88,12 @@ class NetStatics {
     std::vector<std::vector<int>> pieces(net_.num_edges());
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
-    const CableSolution s = solve_cable_statics(cn);
+    CableSolution s = solve_cable_statics(cn);
+    if (!s.feasible && opt_.form_finding && form_find) {
+      out.form_found = true;
+      std::optional<CableSolution> lifted = solve_lifted(cn, positions);
+      if (lifted && (lifted->feasible || lifted->max_residual < s.max_residual)) s = std::move(*lifted);
+    }
     out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
     out.max_residual = std::max(s.max_residual, hook_residual);
     out.iterations = s.iterations;
@@ -100,6 +108,23 @@ class NetStatics {
   }
 
  private:
+  // Where the unmoved net cannot hold, the loaded net finds its shape (the tent a sling lifts off
+  // the object) and the statics judges that; the ropes are unstretched at their length between
+  // stops, or a hair under the chord where that is shorter (along a curved or flat stretch), so
+  // the net starts just taut, not slack. Nothing if no shape was found.
+  std::optional<CableSolution> solve_lifted(CableNetwork cn, std::vector<Vec3> positions) const {
+    std::vector<double> rest;
+    for (const CableMember& m : cn.members)
+      rest.push_back(std::min(m.compliance, (1 - kPrestrain) * (positions[m.b] - positions[m.a]).norm()));
+    FormFindingOptions fo;
+    fo.axial_stiffness = axial_stiffness_;
+    fo.clearance = opt_.rope_radius;
+    fo.friction = opt_.friction;
+    fo.step = 0.5 * opt_.statics_spacing;
+    if (!find_lifted_form(dist_, fo, rest, cn, positions)) return std::nullopt;
+    return solve_cable_statics(cn);
+  }
+
   // A knot stands for the rope within half a statics spacing of it (as a rope point does): it
   // takes the contact of that stretch of each of its edges, so a knot on an edge or corner of
   // the object bears on every face there.
@@ -253,6 +278,7 @@ class NetStatics {
     return out;
   }
   static constexpr double kDistinctNormal = 0.1;  // radians
+  static constexpr double kPrestrain = 1e-5;      // of the net before the lift, for form-finding
 
   struct Stop {
     double arc;

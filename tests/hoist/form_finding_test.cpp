@@ -1,0 +1,154 @@
+// Form-finding of a lifted net: a rope pulled across its middle against the closed form of an
+// elastic V, a tent lifted off the flat top of a box, and whole plans where the unmoved net's
+// statics finds fewer pairs that hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hoist/detail/form_finding.h"
+#include "ropenet/core/signed_distance.h"
+#include "ropenet/hoist/cable_statics.h"
+#include "ropenet/hoist/plan.h"
+#include "ropenet/pipeline.h"
+#include "support/test_support.h"
+
+namespace ropenet {
+namespace {
+
+// The box [-0.5, 0.5]³, outward-oriented.
+TriMesh unit_box() {
+  TriMesh m;
+  m.V.resize(8, 3);
+  for (int i = 0; i < 8; ++i) m.V.row(i) = Eigen::RowVector3d(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+  m.F.resize(12, 3);
+  m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5;
+  return m;
+}
+
+void add_member(CableNetwork& net, std::vector<double>& rest, const std::vector<Vec3>& x, int a, int b) {
+  CableMember m;
+  m.a = a;
+  m.b = b;
+  m.compliance = (x[b] - x[a]).norm();
+  net.members.push_back(m);
+  rest.push_back((1 - 1e-5) * m.compliance);
+}
+
+// A straight rope of two pieces of length L between fixed ends, pulled across at its middle by
+// P, sags into a V of half-angle β with P = 2 EA (1/cos β − 1) sin β — for small angles
+// β³ = P / EA, the law the statics' V's use.
+TEST(FormFinding, ARopePulledAcrossItsMiddleSagsAsTheElasticVDoes) {
+  const SurfaceDistance far_away(unit_box());
+  const double ea = 2e5, load = 800, half = 0.4;
+  CableNetwork net;
+  net.nodes.resize(3);
+  net.nodes[0].fixed = net.nodes[2].fixed = true;
+  net.nodes[1].load = Vec3(0, 0, load);
+  std::vector<Vec3> x = {Vec3(50 - half, 0, 0), Vec3(50, 0, 0), Vec3(50 + half, 0, 0)};
+  std::vector<double> rest;
+  add_member(net, rest, x, 0, 1);
+  add_member(net, rest, x, 1, 2);
+  detail::FormFindingOptions opt;
+  opt.axial_stiffness = ea;
+  opt.clearance = 0.005;
+  ASSERT_TRUE(detail::find_lifted_form(far_away, opt, rest, net, x));
+
+  double lo = 0, hi = 1;  // β of the exact balance, by bisection
+  for (int i = 0; i < 200; ++i) {
+    const double b = 0.5 * (lo + hi);
+    (2 * ea * (1 / std::cos(b) - 1) * std::sin(b) < load ? lo : hi) = b;
+  }
+  const double sag = x[1].z(), exact = half * std::tan(lo);
+  EXPECT_NEAR(sag, exact, 1e-3 * exact);
+  EXPECT_NEAR(std::atan(sag / half), std::cbrt(load / ea), 0.05 * std::cbrt(load / ea));
+  EXPECT_TRUE(solve_cable_statics(net).feasible);
+}
+
+// A rope across the top of a box, down its sides to fixed ends, lifted at the middle of the top:
+// the unmoved rope cannot hold (its middle has nothing to pull against), the form-found one
+// stands as a tent on the box's edges, straight from the lifted point to each edge.
+TEST(FormFinding, ARopeLiftedOffAFlatTopStandsAsATentOnItsEdges) {
+  const TriMesh box = unit_box();
+  const SurfaceDistance distance(box);
+  const double c = 0.005, mu = 0.3;
+  CableNetwork net;
+  std::vector<Vec3> x;
+  auto add_node = [&](const Vec3& p, const Vec3& normal, bool fixed) {
+    CableNode node;
+    node.fixed = fixed;
+    if (normal.norm() > 0) node.reactions = friction_pyramid(normal, mu, Vec3::UnitX());
+    net.nodes.push_back(node);
+    x.push_back(p);
+    return static_cast<int>(x.size()) - 1;
+  };
+  std::vector<int> chain;
+  chain.push_back(add_node(Vec3(-0.5 - c, 0, -0.2), Vec3::Zero(), true));
+  for (double z = -0.1; z < 0.45; z += 0.1) chain.push_back(add_node(Vec3(-0.5 - c, 0, z), -Vec3::UnitX(), false));
+  const double r = c / std::sqrt(2.0);
+  chain.push_back(add_node(Vec3(-0.5 - r, 0, 0.5 + r), Vec3(-1, 0, 1).normalized(), false));
+  int middle = -1;
+  for (int k = -4; k <= 4; ++k) {
+    const int n = add_node(Vec3(0.1 * k, 0, 0.5 + c), k == 0 ? Vec3(Vec3::Zero()) : Vec3(Vec3::UnitZ()), false);
+    if (k == 0) middle = n;
+    chain.push_back(n);
+  }
+  chain.push_back(add_node(Vec3(0.5 + r, 0, 0.5 + r), Vec3(1, 0, 1).normalized(), false));
+  for (double z = 0.4; z > -0.15; z -= 0.1) chain.push_back(add_node(Vec3(0.5 + c, 0, z), Vec3::UnitX(), false));
+  chain.push_back(add_node(Vec3(0.5 + c, 0, -0.2), Vec3::Zero(), true));
+  net.nodes[middle].load = Vec3(0, 0, 500);
+  std::vector<double> rest;
+  for (size_t i = 1; i < chain.size(); ++i) add_member(net, rest, x, chain[i - 1], chain[i]);
+  for (CableMember& m : net.members) {
+    m.direction_at_a = (x[m.b] - x[m.a]).normalized();
+    m.direction_at_b = -m.direction_at_a;
+  }
+  EXPECT_FALSE(solve_cable_statics(net).feasible);
+
+  detail::FormFindingOptions opt;
+  opt.axial_stiffness = 2e5;
+  opt.clearance = c;
+  opt.friction = mu;
+  detail::FormFindingStats stats;
+  ASSERT_TRUE(detail::find_lifted_form(distance, opt, rest, net, x, &stats));
+  EXPECT_GE(stats.freed, 8);  // every rope point on the top left it
+  EXPECT_GT(x[middle].z(), 0.5 + 2 * c);
+  // Straight from the lifted point to the edges, every point on the top in the air.
+  for (int side : {-1, 1}) {
+    const Vec3 edge = x[chain[side < 0 ? 7 : 17]], apex = x[middle];
+    for (int k = 1; k <= 4; ++k) {
+      const int n = chain[12 + side * k];
+      EXPECT_TRUE(net.nodes[n].reactions.empty()) << n;
+      const Vec3 p = x[n];
+      const double off_line = ((p - apex).cross(edge - apex)).norm() / (edge - apex).norm();
+      EXPECT_LT(off_line, 1e-4) << n;
+    }
+  }
+  const CableSolution lifted = solve_cable_statics(net);
+  EXPECT_TRUE(lifted.feasible);
+  EXPECT_LE(lifted.max_residual, 1e-6 * 500);
+}
+
+// The hammer's slings peel its rope off the head's flat faces: the unmoved net's statics finds
+// pairs that hold, and with the tents form-found it finds more.
+TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
+  const std::string input = testing::mesh_path("hammer.obj");
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.net.has_value());
+  HoistOptions ho;
+  ho.rope_radius = rope_clearance_unit(r.intake, opt);
+  std::array<HoistResult, 2> plans;
+  for (int with : {0, 1}) {
+    ho.form_finding = with;
+    plans[with] = plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, 100, ho);
+  }
+  EXPECT_EQ(plans[0].stats.form_found_pairs, 0);
+  EXPECT_GT(plans[1].stats.form_found_pairs, 0);
+  EXPECT_GT(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);
+  ASSERT_TRUE(plans[1].found);
+  EXPECT_LE(plans[1].stats.max_knot_residual, 1e-6);
+}
+
+}  // namespace
+}  // namespace ropenet
