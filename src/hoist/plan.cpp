@@ -182,6 +182,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     st.max_stress_ratio = result.plan.max_stress_pa / material->stress_limit_pa;
     st.max_knot_residual = best.statics.max_residual / std::max(weight, 1e-12);
     st.stress_sum = stress_sum(best.statics, model, area, opt.meters_per_unit);
+    st.chosen_form_found = best.statics.form_found;
   } else {
     result.plan.material.name = material->name;
     result.plan.material.diameter_m = opt.rope_diameter_m;

@@ -145,6 +145,7 @@ json hoist_stats_json(const HoistStats& s) {
           {"working_load_n", s.working_load_n},
           {"max_stress_ratio", s.max_stress_ratio},
           {"max_knot_residual_rel", s.max_knot_residual},
+          {"chosen_form_found", s.chosen_form_found},
           {"stress_sum_pa_m", s.stress_sum},
           {"seconds", s.seconds}};
 }

@@ -44,6 +44,7 @@ struct HoistStats {
   double working_load_n = 0;                          ///< per rope
   double max_stress_ratio = 0;        ///< chosen plan's max stress / λ
   double max_knot_residual = 0;       ///< worst node imbalance at the plan, / weight
+  bool chosen_form_found = false;     ///< the plan's statics is on the form-found net, not the unmoved one
   double stress_sum = 0;              ///< eq. (13), Pa·m
   double seconds = 0;
 };
