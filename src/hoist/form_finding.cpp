@@ -223,16 +223,19 @@ bool find_lifted_form(const SurfaceDistance& distance, const FormFindingOptions&
     if (!balanced) break;
     bool changed = false;
     for (int i = 0; i < n; ++i) {
+      if (p.state[i] == NodeState::kFixed || landed[i]) continue;
+      const Vec3 f = rope_force_on(p, i, positions, members_at);
+      // A resting node no rope pulls on (most of them, far from the lift) needs no look.
+      if (p.state[i] == NodeState::kResting && f.norm() <= tolerance) continue;
       Vec3 normal;
       const double pressure = contact_spring(p, positions[i], normal).force;
       if (p.state[i] == NodeState::kMoving && pressure > tolerance) {
         p.state[i] = NodeState::kResting;  // came down on the object: it rests where it landed
-        net.nodes[i].reactions = friction_pyramid(normal, opt.friction, rope_force_on(p, i, positions, members_at));
+        net.nodes[i].reactions = friction_pyramid(normal, opt.friction, f);
         landed[i] = 1;
         ++st.landed;
         changed = true;
-      } else if (p.state[i] == NodeState::kResting && !landed[i] &&
-                 rope_force_on(p, i, positions, members_at).dot(normal) > tolerance) {
+      } else if (p.state[i] == NodeState::kResting && f.dot(normal) > tolerance) {
         p.state[i] = NodeState::kMoving;  // pulled off the object
         net.nodes[i].reactions.clear();
         ++st.freed;

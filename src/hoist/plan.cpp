@@ -37,22 +37,26 @@ double max_of(const std::vector<double>& v) {
   return m;
 }
 
-// The pairs to solve: all of them, or an even thinning (deterministic) past the budget.
+// Indices into a list of `count`: all of them, or `budget` evenly spread (deterministic).
+std::vector<size_t> evenly_spread(size_t count, int budget) {
+  const size_t take = std::min(count, static_cast<size_t>(std::max(budget, 0)));
+  std::vector<size_t> out;
+  for (size_t k = 0; k < take; ++k) out.push_back(k * count / take);
+  return out;
+}
+
+// The pairs to solve: all of them, or an even thinning past the budget.
 std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budget) {
   std::vector<const AnchorPair*> out;
-  const size_t n = set.pairs.size();
-  if (n == 0 || budget <= 0) return out;
-  const size_t take = std::min(n, static_cast<size_t>(budget));
-  for (size_t i = 0; i < take; ++i) out.push_back(&set.pairs[i * n / take]);
+  for (size_t i : evenly_spread(set.pairs.size(), budget)) out.push_back(&set.pairs[i]);
   return out;
 }
 
 // Which of `count` pairs may have their loaded shape found, if the unmoved net cannot hold
-// them: all, or an even thinning (deterministic) past the budget — a form costs 5–30 ms.
+// them: all, or an even thinning past the budget — a form costs 5–30 ms.
 std::vector<char> pairs_to_form_find(size_t count, int budget) {
   std::vector<char> out(count, 0);
-  const size_t take = std::min(count, static_cast<size_t>(std::max(budget, 0)));
-  for (size_t k = 0; k < take; ++k) out[k * count / take] = 1;
+  for (size_t i : evenly_spread(count, budget)) out[i] = 1;
   return out;
 }
 

@@ -309,12 +309,16 @@ class NetStatics {
     return {best, -1};
   }
 
-  // The contact of edge e's interior polyline points with arcs in [lo, hi].
-  void add_contact_between(int e, double lo, double hi, std::vector<Vec3>& reactions) const {
-    const Polyline& line = net_.edges[e].polyline;
-    const std::vector<double>& arcs = arcs_[e];
+  // The contact of a polyline's interior points with arcs in [lo, hi].
+  void add_contact_along(const Polyline& line, const std::vector<double>& arcs, double lo, double hi,
+                         std::vector<Vec3>& reactions) const {
     for (size_t i = 1; i + 1 < line.size(); ++i)
       if (arcs[i] >= lo && arcs[i] <= hi) add_contact(line[i], line[i + 1] - line[i - 1], reactions);
+  }
+
+  // The contact of edge e's interior polyline points with arcs in [lo, hi].
+  void add_contact_between(int e, double lo, double hi, std::vector<Vec3>& reactions) const {
+    add_contact_along(net_.edges[e].polyline, arcs_[e], lo, hi, reactions);
   }
 
   // A touchdown stands for the rope beyond it, up to half a statics spacing on (towards arc
@@ -351,10 +355,9 @@ class NetStatics {
     const double length = arcs.back(), h = opt_.statics_spacing;
     const int count = static_cast<int>(std::floor(length / h));
     for (int k = 1; k <= count; ++k) {
-      const double s = length * k / (count + 1);
+      const double s = length * k / (count + 1), half = 0.5 * length / (count + 1);
       CableNode node;
-      for (size_t i = 1; i + 1 < piece.size(); ++i)
-        if (std::abs(arcs[i] - s) <= 0.5 * length / (count + 1)) add_contact(piece[i], piece[i + 1] - piece[i - 1], node.reactions);
+      add_contact_along(piece, arcs, s - half, s + half, node.reactions);
       if (node.reactions.empty()) continue;  // in the air: the chord is straight there anyway
       added.push_back({from + (to - from) * s / length, static_cast<int>(cn.nodes.size())});
       cn.nodes.push_back(node);
