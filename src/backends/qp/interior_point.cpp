@@ -6,8 +6,8 @@
 // "Numerical Optimization", 2nd ed., ch. 16.6 (one step length for primal and dual, as they
 // advise for QPs), from Mehrotra's starting point. Q is diagonal, so the Newton system reduces
 // to the normal equations (A Θ Aᵀ + D + δI) Δy = r with Θ = (Q + X⁻¹Z)⁻¹ diagonal (D: the
-// slacks below), factored by a sparse LDLᵀ (Eigen's SimplicialLDLT, AMD ordering) whose pattern
-// is analysed once per solve. δ is a tiny dual regularisation for rank-deficient A.
+// slacks below), factored by a sparse LDLᵀ (Eigen's SimplicialLDLT) whose AMD ordering and
+// pattern are computed once per solve. δ is a tiny dual regularisation for rank-deficient A.
 //
 // Infeasibility (the net slips) is decided by an LP, not by watching iterates diverge:
 //  1. Elastic QP: A x + s⁺ − s⁻ = b, s± ≥ 0, at an extra cost ρ Σ(s⁺ + s⁻). Always feasible.
@@ -15,13 +15,17 @@
 //     multipliers y, the slacks vanish and x is the QP's optimum. The slacks only add the
 //     diagonal D to the normal matrix, so they cost nearly nothing. Slacks below the
 //     feasibility tolerance: kOptimal. This is the usual case, one run.
-//  2. Otherwise the QP is infeasible or ρ was too small. Phase 1, min Σ(s⁺ + s⁻) with x free of
+//  2. Otherwise the QP is infeasible or ρ was too small. If the slacks all but vanished (their
+//     residual below 1e-4), ρ was most likely too small (multipliers that large come from a
+//     near-mechanism of the net): the elastic QP with ρ × 10³ goes first, and an x it finds
+//     within the tolerance proves the QP feasible (the mug's nets: two runs instead of four).
+//     Then phase 1, min Σ(s⁺ + s⁻) with x free of
 //     cost, is a feasible and bounded LP, which the same method solves reliably; its optimum is
 //     the least residual any x ≥ 0 achieves. Above the feasibility tolerance: kInfeasible,
 //     with that x. (A phase 1 within 1e-5 of optimality with a residual above 1e-3 decides
 //     there: a degenerate LP can creep for its last digits to the iteration limit.)
-//  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³,
-//     then × 10⁶.
+//  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³
+//     (unless tried), then × 10⁶.
 // The verdicts agreed with GLPK's simplex on all of ~2700 cable-statics problems (the generator
 // of bench/qp_compare.cpp, nets of 25–100 knots, 10–60 % of them slipping).
 //
@@ -62,6 +66,7 @@ constexpr double kNearlyConverged = 100;      // × tolerance: converged as far 
 constexpr int kPatience = 5;                  // iterations without halving such an error: stop
 constexpr double kVerdictError = 1e-5;        // phase 1 this close decides ...
 constexpr double kClearlyInfeasible = 1e-3;   // ... a residual this large (relative to max |b|)
+constexpr double kNearlyFeasible = 1e-4;      // elastic residual below this: try a larger ρ first
 
 double pow2_near(double s) { return std::exp2(std::round(std::log2(s))); }
 double max_abs(const VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
@@ -156,8 +161,10 @@ Phase phase_one(const Scaled& s) {
 
 // ---- the normal matrix A Θₓ Aᵀ + diag(θ⁺ + θ⁻) + δI ------------------------------------------
 
-/// Its lower triangle has a fixed pattern; each column j of A adds θⱼ aᵢⱼ aₖⱼ to a fixed set of
-/// slots, so refilling it is a scatter, and the ordering and symbolic factorisation are done once.
+/// Its pattern is fixed; each column j of A adds θⱼ aᵢⱼ aₖⱼ to a fixed set of slots, so refilling
+/// it is a scatter. The fill-reducing ordering (AMD) is computed once and applied to the slots:
+/// the matrix is filled already permuted, as the upper triangle the factorisation works on, so
+/// no iteration copies or permutes it (that was a fifth of the factorisation's time).
 class NormalMatrix {
  public:
   explicit NormalMatrix(const SpMat& A)
@@ -167,9 +174,19 @@ class NormalMatrix {
     for (int j = 0; j < A.outerSize(); ++j)
       for (SpMat::InnerIterator a(A, j); a; ++a)
         for (SpMat::InnerIterator b(A, j); b; ++b)
-          if (a.row() >= b.row()) pattern.emplace_back(a.row(), b.row(), 0.0);
+          if (a.row() != b.row()) pattern.emplace_back(a.row(), b.row(), 0.0);
+    SpMat full(m_, m_);
+    full.setFromTriplets(pattern.begin(), pattern.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+    Eigen::AMDOrdering<int>()(full, inverse);
+    const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> forward = inverse.inverse();
+    new_index_ = forward.indices();
+
+    std::vector<Eigen::Triplet<double>> upper;
+    for (const auto& t : pattern)
+      if (to_new(t.row()) <= to_new(t.col())) upper.emplace_back(to_new(t.row()), to_new(t.col()), 0.0);
     M_.resize(m_, m_);
-    M_.setFromTriplets(pattern.begin(), pattern.end());
+    M_.setFromTriplets(upper.begin(), upper.end());
     M_.makeCompressed();
     for (int i = 0; i < m_; ++i) diagonal_slot_.push_back(slot(i, i));
     column_start_.push_back(0);
@@ -183,6 +200,7 @@ class NormalMatrix {
       column_start_.push_back(static_cast<int>(slots_.size()));
     }
     ldlt_.analyzePattern(M_);
+    permuted_.resize(m_);
   }
 
   /// Factorises with θ over v = (x, s⁺, s⁻). Near the optimum θ spans 30 orders of magnitude;
@@ -202,9 +220,17 @@ class NormalMatrix {
     return false;
   }
 
-  VectorXd solve(const VectorXd& r) const { return ldlt_.solve(r); }
+  VectorXd solve(const VectorXd& r) {
+    for (int i = 0; i < m_; ++i) permuted_[new_index_[i]] = r[i];
+    permuted_ = ldlt_.solve(permuted_);
+    VectorXd out(m_);
+    for (int i = 0; i < m_; ++i) out[i] = permuted_[new_index_[i]];
+    return out;
+  }
 
  private:
+  int to_new(int row) const { return new_index_[row]; }
+
   void fill(const VectorXd& theta, double delta) {
     double* value = M_.valuePtr();
     std::fill(value, value + M_.nonZeros(), 0.0);
@@ -215,17 +241,21 @@ class NormalMatrix {
       value[diagonal_slot_[i]] += delta + theta[n_ + i] + theta[n_ + m_ + i];
   }
 
-  int slot(int row, int col) const {  // index of (row, col) in M_'s values
-    for (int k = M_.outerIndexPtr()[col]; k < M_.outerIndexPtr()[col + 1]; ++k)
-      if (M_.innerIndexPtr()[k] == row) return k;
+  /// Index in M_'s values of the entry (row, col) of the unpermuted matrix (either triangle).
+  int slot(int row, int col) const {
+    const int r = std::min(to_new(row), to_new(col)), c = std::max(to_new(row), to_new(col));
+    for (int k = M_.outerIndexPtr()[c]; k < M_.outerIndexPtr()[c + 1]; ++k)
+      if (M_.innerIndexPtr()[k] == r) return k;
     throw std::logic_error("NormalMatrix: entry outside the pattern");
   }
 
   int n_, m_;
-  SpMat M_;
+  Eigen::VectorXi new_index_;  // row i of the unpermuted matrix is row new_index_[i] of M_
+  SpMat M_;                    // upper triangle, permuted
+  VectorXd permuted_;
   std::vector<int> diagonal_slot_, column_start_, slots_;
   std::vector<double> products_;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
 };
 
 // ---- the interior-point iteration ----------------------------------------------------------
@@ -245,11 +275,15 @@ struct PhaseOutcome {
 
 struct Residuals {
   VectorXd primal, dual;  // A v − b;  Q v + c − Aᵀy − z
+  VectorXd aty;           // Aᵀy (over v), which the optimality error measures the dual by
 };
 
 Residuals residuals(const Phase& p, const Iterate& it) {
-  return {apply(p, it.v) - *p.b,
-          p.q.cwiseProduct(it.v) + p.c - apply_transpose(p, it.y) - it.z};
+  Residuals r;
+  r.primal = apply(p, it.v) - *p.b;
+  r.aty = apply_transpose(p, it.y);
+  r.dual = p.q.cwiseProduct(it.v) + p.c - r.aty - it.z;
+  return r;
 }
 
 struct Direction {
@@ -258,7 +292,7 @@ struct Direction {
 
 /// Newton direction for the complementarity target V Z e + ΔV Z e + V ΔZ e = V Z e + rc
 /// (Nocedal & Wright eq. 16.58, Q diagonal): Δv = Θ(AᵀΔy + V⁻¹rc − rd), Δz = V⁻¹(rc − ZΔv).
-Direction direction(const Phase& p, const NormalMatrix& normal, const Iterate& it,
+Direction direction(const Phase& p, NormalMatrix& normal, const Iterate& it,
                     const Residuals& r, const VectorXd& theta, const VectorXd& rc) {
   const VectorXd w = rc.cwiseQuotient(it.v) - r.dual;
   Direction d;
@@ -270,12 +304,9 @@ Direction direction(const Phase& p, const NormalMatrix& normal, const Iterate& i
 
 /// Longest α ≤ 1 with v + αΔv ≥ 0 and z + αΔz ≥ 0.
 double longest_step(const Iterate& it, const Direction& d) {
-  double alpha = 1;
-  for (int i = 0; i < it.v.size(); ++i) {
-    if (d.v[i] < 0) alpha = std::min(alpha, -it.v[i] / d.v[i]);
-    if (d.z[i] < 0) alpha = std::min(alpha, -it.z[i] / d.z[i]);
-  }
-  return alpha;
+  const double primal = (d.v.array() < 0).select(-it.v.array() / d.v.array(), 1.0).minCoeff();
+  const double dual = (d.z.array() < 0).select(-it.z.array() / d.z.array(), 1.0).minCoeff();
+  return std::min(primal, dual);
 }
 
 /// Mehrotra's starting point (1992, §7), with Θ = I: least-norm v, least-squares y, then shifted
@@ -308,10 +339,9 @@ double objective_of(const Phase& p, const VectorXd& v) {
 double optimality_error(const Phase& p, const Iterate& it, const Residuals& r) {
   const int n = p.n();
   const double primal = max_abs(r.primal) / (1 + max_abs(*p.b) + max_abs(it.v));
-  const VectorXd aty = p.A->transpose() * it.y;
   const double dual_scale =
       1 + std::max({max_abs(p.c.head(n)), max_abs(p.q.head(n).cwiseProduct(it.v.head(n))),
-                    max_abs(aty)});
+                    max_abs(r.aty.head(n))});
   double dual = max_abs(r.dual.head(n)) / dual_scale;
   dual = std::max(dual, max_abs(r.dual.tail(2 * p.m())) / (1 + p.c[n]));  // slacks: cost ρ
   const double gap = it.v.dot(it.z) / (1 + std::abs(objective_of(p, it.v)));
@@ -457,7 +487,17 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   Attempt attempt = run(elastic_phase(s, kRho));
   if (solved(attempt)) return attempt.result;
 
-  // 2. Phase 1: the least residual any x ≥ 0 achieves. An LP with a degenerate optimum can
+  // 2. Slacks all but gone: the multipliers most likely exceed ρ (a near-mechanism of the net),
+  // so the larger ρ goes first. Its x, if it meets A x = b, proves feasibility whatever phase 1
+  // would say (phase 1 can stop a little above the least residual when that is near zero).
+  double tried_rho = 0;
+  if (attempt.result.equality_residual < kNearlyFeasible) {
+    tried_rho = kRho * 1e3;
+    attempt = run(elastic_phase(s, tried_rho));
+    if (solved(attempt)) return attempt.result;
+  }
+
+  // 3. Phase 1: the least residual any x ≥ 0 achieves. An LP with a degenerate optimum can
   // creep for the last digits to the iteration limit; once it is close (error ≤ kVerdictError)
   // with a residual far above the tolerance (≥ kClearlyInfeasible), the least residual, short
   // of the iterate's by no more than about the error, is too: infeasible, and it stops there.
@@ -471,10 +511,11 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
     return least.result;
   }
 
-  // 3. Feasible: the multipliers exceed ρ (unbounded when a rope is forced slack, as a knot
+  // 4. Feasible: the multipliers exceed ρ (unbounded when a rope is forced slack, as a knot
   // whose ropes all lie on one side: it could move off freely), or the elastic QP was unbounded
   // for this ρ. A larger ρ takes the slacks below the tolerance.
   for (double rho : {kRho * 1e3, kRho * 1e6}) {
+    if (rho == tried_rho) continue;
     attempt = run(elastic_phase(s, rho));
     if (solved(attempt)) return attempt.result;
   }
