@@ -82,6 +82,33 @@ int edges_between(const RopeGraph& g, int a, int b) {
   return n;
 }
 
+// Removes the given edges and knots (no remaining edge or rotation may refer to them),
+// renumbering the rest in order.
+void remove(RopeGraph& g, std::vector<int> edges, std::vector<int> knots) {
+  std::vector<int> edge_map(g.edges.size(), -1), knot_map(g.nodes.size(), -1);
+  std::vector<RopeEdge> kept_edges;
+  for (size_t e = 0; e < g.edges.size(); ++e)
+    if (std::find(edges.begin(), edges.end(), static_cast<int>(e)) == edges.end()) {
+      edge_map[e] = static_cast<int>(kept_edges.size());
+      kept_edges.push_back(std::move(g.edges[e]));
+    }
+  std::vector<Vec3> kept_nodes;
+  std::vector<std::array<HalfEdgeRef, 4>> kept_rotation;
+  for (size_t k = 0; k < g.nodes.size(); ++k)
+    if (std::find(knots.begin(), knots.end(), static_cast<int>(k)) == knots.end()) {
+      knot_map[k] = static_cast<int>(kept_nodes.size());
+      kept_nodes.push_back(g.nodes[k]);
+      kept_rotation.push_back(g.rotation[k]);
+    }
+  g.edges = std::move(kept_edges);
+  g.nodes = std::move(kept_nodes);
+  g.rotation = std::move(kept_rotation);
+  for (auto& r : g.rotation)
+    for (HalfEdgeRef& h : r) h.edge = edge_map[h.edge];
+  for (RopeEdge& e : g.edges)
+    for (int& k : e.ends) k = knot_map[k];
+}
+
 void contract(RopeGraph& g, const Digon& d) {
   // Merge at the middle of the shorter of the two edges.
   const HalfEdgeRef route = polyline_length(g.edges[d.from_a.edge].polyline) <=
@@ -116,31 +143,15 @@ void contract(RopeGraph& g, const Digon& d) {
   g.nodes[m] = mid;
   const std::array<HalfEdgeRef, 4> rot = {b1, b2, a1, a2};
   for (HalfEdgeRef h : {b1, b2}) g.edges[h.edge].ends[h.end] = m;
-  // Remove the two digon edges and knot b, renumbering.
-  const int e1 = d.from_a.edge, e2 = d.from_b.edge;
-  std::vector<int> edge_map(g.edges.size(), -1);
-  std::vector<RopeEdge> edges;
-  for (size_t e = 0; e < g.edges.size(); ++e)
-    if (static_cast<int>(e) != e1 && static_cast<int>(e) != e2) {
-      edge_map[e] = static_cast<int>(edges.size());
-      edges.push_back(std::move(g.edges[e]));
-    }
-  g.edges = std::move(edges);
   g.rotation[m] = rot;
-  g.rotation.erase(g.rotation.begin() + d.b);
-  g.nodes.erase(g.nodes.begin() + d.b);
-  for (auto& r : g.rotation)
-    for (HalfEdgeRef& h : r) h.edge = edge_map[h.edge];
-  for (RopeEdge& e : g.edges)
-    for (int& k : e.ends)
-      if (k > d.b) --k;
+  remove(g, {d.from_a.edge, d.from_b.edge}, {d.b});
 }
 
-// The two ropes of a digon shortened between its (fixed) knots: the farthest either gets from
-// the other. Small when they fall together.
-double shortened_apart(const RopeGraph& g, const Digon& d, const SurfaceDistance& distance,
+// Two ropes leaving the same knot for the same other knot, shortened between their (fixed)
+// knots: the farthest either gets from the other. Small when they fall together.
+double shortened_apart(const RopeGraph& g, HalfEdgeRef first, HalfEdgeRef second, const SurfaceDistance& distance,
                        const ShortenOptions& opt) {
-  Polyline p = leaving(g, d.from_a), q = reversed(leaving(g, d.from_b));
+  Polyline p = leaving(g, first), q = leaving(g, second);
   for (Vec3& x : p) x = distance.push_out(x, opt.clearance);
   for (Vec3& x : q) x = distance.push_out(x, opt.clearance);
   shorten_between_fixed_ends(distance, p, opt);
@@ -149,6 +160,11 @@ double shortened_apart(const RopeGraph& g, const Digon& d, const SurfaceDistance
   for (const Vec3& x : p) apart = std::max(apart, std::sqrt(squared_distance_to_polyline(x, q)));
   for (const Vec3& x : q) apart = std::max(apart, std::sqrt(squared_distance_to_polyline(x, p)));
   return apart;
+}
+
+double shortened_apart(const RopeGraph& g, const Digon& d, const SurfaceDistance& distance,
+                       const ShortenOptions& opt) {
+  return shortened_apart(g, d.from_a, opposite_end(d.from_b), distance, opt);
 }
 
 // No third rope joins its knots (merging would leave a loop at the knot) and its ropes,
@@ -165,6 +181,67 @@ std::optional<Digon> next_to_merge(const RopeGraph& g, const SurfaceDistance& di
   for (const Digon& d : find_digons(g))
     if (falls_together(g, d, distance, opt, together)) return d;
   return std::nullopt;
+}
+
+// A closed curve of the net cut by just two knots: two ropes between knots a and b, each knot
+// crossed straight through (the two ropes opposite in its rotation). `through_a` leave a.
+struct TwoRopeLoop {
+  int a = -1, b = -1;
+  std::array<HalfEdgeRef, 2> from_a;
+};
+
+std::vector<TwoRopeLoop> find_two_rope_loops(const RopeGraph& g) {
+  std::vector<TwoRopeLoop> out;
+  for (int k = 0; k < g.num_nodes(); ++k)
+    for (int i = 0; i < 2; ++i) {
+      const HalfEdgeRef h = g.rotation[k][i], across = g.rotation[k][i + 2];
+      if (h.edge == across.edge) continue;
+      const int b = knot_of(g, opposite_end(h));
+      if (b <= k || knot_of(g, opposite_end(across)) != b) continue;
+      const int j = rot_index(g, b, opposite_end(h));
+      if (g.rotation[b][(j + 2) % 4] != opposite_end(across)) continue;
+      out.push_back({k, b, {h, across}});
+    }
+  return out;
+}
+
+// Joins the two ropes left at a knot crossed by a dropped loop into one rope through it: the
+// rope of `keep` runs on along that of `join`. `keep` and `join` leave the knot.
+void join_through(RopeGraph& g, HalfEdgeRef keep, HalfEdgeRef join) {
+  const HalfEdgeRef keep_far = opposite_end(keep), join_far = opposite_end(join);
+  const int from = knot_of(g, keep_far), to = knot_of(g, join_far);
+  Polyline line = reversed(leaving(g, keep));  // from `from` to the knot
+  const Polyline on = leaving(g, join);
+  line.insert(line.end(), on.begin() + 1, on.end());
+  RopeEdge& e = g.edges[keep.edge];
+  e.ends = {from, to};
+  e.polyline = std::move(line);
+  // The far ends now see this edge: `from` its start, `to` its end (both, for a loop).
+  for (HalfEdgeRef& r : g.rotation[from])
+    if (r == keep_far) r = {keep.edge, 0};
+  for (HalfEdgeRef& r : g.rotation[to])
+    if (r == join_far) r = {keep.edge, 1};
+}
+
+// Drops the loop: both its ropes go, and each of its knots becomes a plain stretch of the curve
+// that crossed there. Nothing if a knot's other two ropes are one rope (a loop at the knot: it
+// would be left a closed rope without a knot) or the net would come apart.
+bool drop_loop(RopeGraph& g, const TwoRopeLoop& loop) {
+  RopeGraph out = g;
+  std::vector<int> joined;
+  for (int end = 0; end < 2; ++end) {
+    const int k = end == 0 ? loop.a : loop.b;
+    const HalfEdgeRef on_loop = end == 0 ? loop.from_a[0] : opposite_end(loop.from_a[0]);
+    const int i = rot_index(out, k, on_loop);
+    const HalfEdgeRef keep = out.rotation[k][(i + 1) % 4], join = out.rotation[k][(i + 3) % 4];
+    if (keep.edge == join.edge) return false;
+    join_through(out, keep, join);
+    joined.push_back(join.edge);
+  }
+  remove(out, {loop.from_a[0].edge, loop.from_a[1].edge, joined[0], joined[1]}, {loop.a, loop.b});
+  if (out.num_nodes() == 0 || connected_components(out) != 1) return false;
+  g = std::move(out);
+  return true;
 }
 
 }  // namespace
@@ -185,6 +262,27 @@ int contract_empty_digons(RopeGraph& g, const SurfaceDistance& distance, const S
     ++merged;
   }
   return merged;
+}
+
+}  // namespace ropenet
+
+namespace ropenet {
+
+int drop_loops_falling_together(RopeGraph& g, const SurfaceDistance& distance, const ShortenOptions& opt,
+                                double together) {
+  int dropped = 0;
+  // Dropping renumbers the knots and edges: search again after each.
+  for (bool again = true; again;) {
+    again = false;
+    for (const TwoRopeLoop& loop : find_two_rope_loops(g))
+      if (edges_between(g, loop.a, loop.b) == 2 &&
+          shortened_apart(g, loop.from_a[0], loop.from_a[1], distance, opt) <= together && drop_loop(g, loop)) {
+        ++dropped;
+        again = true;
+        break;
+      }
+  }
+  return dropped;
 }
 
 }  // namespace ropenet

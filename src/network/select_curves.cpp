@@ -585,6 +585,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
       ShortenOptions so;
       so.clearance = opt.rope_radius;
       so.spacing = mean_edge_length(mesh);
+      st.dropped_loops = drop_loops_falling_together(result.graph, distance, so, 6 * opt.rope_radius);
       st.contracted_digons = contract_empty_digons(result.graph, distance, so, 6 * opt.rope_radius);
     }
     break;

@@ -218,7 +218,8 @@ json selection_json(const SelectStats& s) {
           {"solve_seconds", s.solve_seconds},   {"cluster_seconds", s.cluster_seconds},
           {"relaxations", s.relaxations},       {"shared_cap_paths", s.shared_cap_paths},
           {"paired_caps", s.paired_caps},       {"unknotted_crossings", s.unknotted_crossings},
-          {"contracted_digons", s.contracted_digons}, {"loops_left_out", s.loops_left_out},
+          {"contracted_digons", s.contracted_digons}, {"dropped_loops", s.dropped_loops},
+          {"loops_left_out", s.loops_left_out},
           {"length_before_tightening_unit", s.length_unit}};
 }
 

@@ -231,7 +231,9 @@ TEST(Tighten, BalancedNetsPassValidate) {
                                            // Touching knots, judged as one by the stage and by validate:
                                            testing::mesh_path("hammer.obj"),
                                            // A rope 1/20 of the mesh's triangles (the clearance floor):
-                                           testing::mesh_path("alligator.obj")};
+                                           testing::mesh_path("alligator.obj"),
+                                           // Loops round the inside of its holes left out by the network stage:
+                                           testing::mesh_path("3holes.off")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;

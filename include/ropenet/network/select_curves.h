@@ -53,6 +53,7 @@ struct SelectStats {
   int paired_caps = 0;       ///< ending loops too narrow for a knot, closed by paired paths
   int loops_left_out = 0;    ///< key loops that could not take part (see relaxations)
   int contracted_digons = 0;  ///< empty two-rope faces whose knots were merged into one
+  int dropped_loops = 0;      ///< curves cut by two knots that fell onto themselves, left out
   double length_unit = 0;  ///< rope length before tightening, unit frame
   /// Places where two ropes cross without a knot, from the Euler characteristic of the
   /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
