@@ -1,5 +1,13 @@
-// Cable statics as a QP: minimise ½ Σ c_m t_m² over t ≥ 0 (members) and λ ≥ 0 (contact
-// generators) subject to Σ_m t_m u_m + Σ_g λ_g g + load = 0 at every free node.
+// Cable statics as a QP: minimise ½ Σ c_m t_m² + ½ ε Σ_g λ_g² over t ≥ 0 (members) and λ ≥ 0
+// (contact generators) subject to Σ_m t_m u_m + Σ_g λ_g g + load = 0 at every free node.
+//
+// ε: among contact forces that balance equally, the least. Without it a node the object presses
+// from two sides (a rope over a thin plate, a knot in a crease) can be squeezed by any force at
+// no cost: the optimum is unbounded along those forces, the interior point's iterates run off
+// along them, and its verdict turns on rounding (5 of the hammer's 12 statics QPs ended on the
+// iteration limit; with ε all 12 are solved in ~31 iterations, to residuals of 1e-13). ε is
+// 1e-6 of the mean rope compliance (forces in units of the largest load): it moves the tensions
+// by about a millionth, and cannot change whether a balance exists.
 #include "ropenet/hoist/cable_statics.h"
 
 #include <algorithm>
@@ -18,6 +26,8 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
 }
 
 namespace {
+
+constexpr double kContactRegularisation = 1e-6;  // ε, of the mean compliance (see the top)
 
 // Rows of the free nodes: 3 per node, in node order; -1 for fixed nodes.
 std::vector<int> node_rows(const CableNetwork& net, int& rows) {
@@ -69,7 +79,10 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
   int column = members;
   for (size_t i = 0; i < net.nodes.size(); ++i) {
     if (net.nodes[i].fixed) continue;
-    for (const Vec3& g : net.nodes[i].reactions) add_column_block(entries, row[i], column++, g);
+    for (const Vec3& g : net.nodes[i].reactions) {
+      qp.q[column] = kContactRegularisation;
+      add_column_block(entries, row[i], column++, g);
+    }
     qp.b.segment<3>(row[i]) = -net.nodes[i].load / scale;
   }
   qp.A.resize(rows, columns);

@@ -14,6 +14,7 @@ namespace ropenet {
 namespace {
 
 using detail::NetStatics;
+using detail::FormFind;
 
 double top_of(const TriMesh& surface, const Vec3& up) {
   double top = -1e300;
@@ -54,16 +55,16 @@ std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budge
 
 // Which of `count` pairs may have their loaded shape found, if the unmoved net cannot hold
 // them: all, or an even thinning past the budget — a form costs 5–30 ms.
-std::vector<char> pairs_to_form_find(size_t count, int budget) {
-  std::vector<char> out(count, 0);
-  for (size_t i : evenly_spread(count, budget)) out[i] = 1;
+std::vector<FormFind> pairs_to_form_find(size_t count, int budget) {
+  std::vector<FormFind> out(count, FormFind::kNever);
+  for (size_t i : evenly_spread(count, budget)) out[i] = FormFind::kWhereUnheld;
   return out;
 }
 
 // The statics of every pair, on `threads` threads (0: all cores); each pair's time is appended
 // to `ms` in list order.
 std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs,
-                                     const std::vector<char>& form_find, const Vec3& lift, const Vec3& up, double weight,
+                                     const std::vector<FormFind>& form_find, const Vec3& lift, const Vec3& up, double weight,
                                      int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
   std::vector<double> took(pairs.size(), 0.0);
@@ -113,6 +114,44 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
   plan.material.yield_pa = m.stress_limit_pa;
 }
 
+// The unmoved net's statics takes the V at an anchor from a closed-form law; the form-found net
+// is the loaded shape itself. So the best `opt.refined_pairs` pairs the unmoved net holds
+// (ranked as the plan ranks them) are form-found too, and take the found shape's figures where
+// that holds. Returns how many did.
+int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
+                   double weight, double area, const MaterialSpec& material, const HoistOptions& opt,
+                   std::vector<PairStatics>& solved) {
+  struct Rank {
+    bool safe;
+    double score;
+    size_t index;
+  };
+  std::vector<Rank> held;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const PairStatics& s = solved[i];
+    if (!s.feasible || s.on_found_form) continue;
+    const double worst = max_of(s.edge_max_tension) / area;
+    const bool safe = worst <= material.stress_limit_pa;
+    held.push_back({safe, safe ? stress_sum(s, model, area, opt.meters_per_unit) : worst, i});
+  }
+  std::sort(held.begin(), held.end(), [](const Rank& a, const Rank& b) {
+    return a.safe != b.safe ? a.safe : a.score != b.score ? a.score < b.score : a.index < b.index;
+  });
+  if (static_cast<int>(held.size()) > opt.refined_pairs) held.resize(std::max(0, opt.refined_pairs));
+  std::vector<const AnchorPair*> leaders;
+  for (const Rank& r : held) leaders.push_back(pairs[r.index]);
+  std::vector<double> unused_ms;
+  const std::vector<PairStatics> found = solve_pairs(model, leaders, std::vector<FormFind>(leaders.size(), FormFind::kAlways),
+                                                     lift, up, weight, opt.threads, unused_ms);
+  int refined = 0;
+  for (size_t k = 0; k < held.size(); ++k)
+    if (found[k].on_found_form) {
+      solved[held[k].index] = found[k];
+      ++refined;
+    }
+  return refined;
+}
+
 }  // namespace
 
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
@@ -155,16 +194,17 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     Best here;
     const std::vector<const AnchorPair*> pairs = pairs_to_solve(set, opt.max_pairs_solved - st.solved_pairs);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<char> form_find =
+    const std::vector<FormFind> form_find =
         pairs_to_form_find(pairs.size(), opt.form_finding ? opt.max_pairs_form_found - st.form_found_pairs : 0);
     std::vector<PairStatics> solved = solve_pairs(model, pairs, form_find, lift, up, weight, opt.threads, pair_ms);
     solving_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const PairStatics& s : solved) st.form_found_pairs += s.form_found;
+    if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {
       const AnchorPair* pair = pairs[i];
       PairStatics& s = solved[i];
       ++st.solved_pairs;
-      st.form_found_pairs += s.form_found;
       if (!s.feasible) continue;
       ++st.feasible_pairs;
       const double worst = max_of(s.edge_max_tension) / area;
@@ -186,7 +226,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     st.max_stress_ratio = result.plan.max_stress_pa / material->stress_limit_pa;
     st.max_knot_residual = best.statics.max_residual / std::max(weight, 1e-12);
     st.stress_sum = stress_sum(best.statics, model, area, opt.meters_per_unit);
-    st.chosen_form_found = best.statics.form_found;
+    st.chosen_form_found = best.statics.on_found_form;
   } else {
     result.plan.material.name = material->name;
     result.plan.material.diameter_m = opt.rope_diameter_m;

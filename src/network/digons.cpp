@@ -184,7 +184,7 @@ std::optional<Digon> next_to_merge(const RopeGraph& g, const SurfaceDistance& di
 }
 
 // A closed curve of the net cut by just two knots: two ropes between knots a and b, each knot
-// crossed straight through (the two ropes opposite in its rotation). `through_a` leave a.
+// crossed straight through (the two ropes opposite in its rotation). `from_a` leave a.
 struct TwoRopeLoop {
   int a = -1, b = -1;
   std::array<HalfEdgeRef, 2> from_a;

@@ -136,6 +136,7 @@ json hoist_stats_json(const HoistStats& s) {
           {"candidate_pairs", s.candidate_pairs},
           {"solved_pairs", s.solved_pairs},
           {"form_found_pairs", s.form_found_pairs},
+          {"refined_pairs", s.refined_pairs},
           {"feasible_pairs", s.feasible_pairs},
           {"safe_pairs", s.safe_pairs},
           {"median_pair_ms", s.median_pair_ms},

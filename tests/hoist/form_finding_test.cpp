@@ -128,10 +128,12 @@ TEST(FormFinding, ARopeLiftedOffAFlatTopStandsAsATentOnItsEdges) {
   EXPECT_LE(lifted.max_residual, 1e-6 * 500);
 }
 
-// The hammer's slings peel its rope off the head's flat faces: the unmoved net's statics finds
-// pairs that hold, and with the tents form-found it finds more.
+// The alligator's slings peel its rope off its back: the unmoved net's statics finds pairs that
+// hold, and with the tents form-found it finds more (48 → 53 at 100 kg, measured). (The hammer,
+// used here first, holds all its pairs unmoved once the contact forces are regularised: its
+// unmoved statics had ended on the iteration limit, not on a verdict.)
 TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
-  const std::string input = testing::mesh_path("hammer.obj");
+  const std::string input = testing::mesh_path("alligator.obj");
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
   const RunResult r = run_pipeline(load_input(input), input, opt);
@@ -148,6 +150,32 @@ TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
   EXPECT_GT(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);
   ASSERT_TRUE(plans[1].found);
   EXPECT_LE(plans[1].stats.max_knot_residual, 1e-6);
+}
+
+
+// The unmoved net's V at an anchor comes from a closed-form law; the best pairs the unmoved net
+// holds are judged on their form-found (loaded) shape too, where that holds. The hammer holds
+// all its pairs unmoved, at 0.69 of the limit; on the loaded shape, 0.28 (measured).
+TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
+  const std::string input = testing::mesh_path("hammer.obj");
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.net.has_value());
+  HoistOptions ho;
+  ho.rope_radius = rope_clearance_unit(r.intake, opt);
+  std::array<HoistResult, 2> plans;
+  for (int refined : {0, 1}) {
+    ho.refined_pairs = refined ? 10 : 0;
+    plans[refined] = plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, 100, ho);
+    ASSERT_TRUE(plans[refined].found);
+    EXPECT_LE(plans[refined].stats.max_knot_residual, 1e-6);
+  }
+  EXPECT_EQ(plans[0].stats.refined_pairs, 0);
+  EXPECT_FALSE(plans[0].stats.chosen_form_found);
+  EXPECT_GT(plans[1].stats.refined_pairs, 0);
+  EXPECT_TRUE(plans[1].stats.chosen_form_found);
+  EXPECT_EQ(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);  // judged again, not added
 }
 
 }  // namespace

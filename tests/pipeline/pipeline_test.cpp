@@ -73,12 +73,12 @@ class LastFacts : public Progress {
   std::string notes;
 };
 
-// The built-in torus at 420 kg: its best plan is just over the limit (about 1.05 λ); the
-// reinforced net's is no better (about 1.10 λ), so the first net is kept — and the facts the log
+// The built-in torus at 600 kg: its best plan is just over the limit (1.11 λ, measured); the
+// reinforced net's is no better, so the first net is kept — and the facts the log
 // ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
-  opt.mass_kg = 420;
+  opt.mass_kg = 600;
   opt.stop_after = Stage::kHoist;
   LastFacts facts;
   const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);

@@ -2,7 +2,9 @@
 // geometry is the tightened net's, fixed; the unknowns are one tension per rope member and the
 // contact forces. Ropes only pull (t ≥ 0), the object only pushes, within a friction cone;
 // every free node balances. The tensions are statically indeterminate, so the solution is the
-// one of least complementary energy Σ t² L / (2 EA) (Castigliano / Menabrea): a convex QP.
+// one of least complementary energy Σ t² L / (2 EA) (Castigliano / Menabrea): a convex QP. (Of
+// contact forces that balance alike it takes the least: a millionth of a rope's compliance on
+// each, so that squeezing a node from two sides is not free; src/hoist/cable_statics.cpp.)
 #pragma once
 
 #include <vector>

@@ -26,6 +26,9 @@ struct HoistOptions {
   double statics_spacing = 0.1;   ///< unit frame: rope points of the statics along each edge
   bool form_finding = true;       ///< find the loaded shape where the unmoved net cannot hold
   int max_pairs_form_found = 100; ///< of the solved pairs, at most this many (an even thinning)
+  /// The best pairs the unmoved net holds are form-found too, and judged on their loaded shape
+  /// where it holds: at most this many per lift height.
+  int refined_pairs = 10;
   double rope_radius = 0.005;     ///< unit frame: contact is within this + 1e-3 of the surface
   double meters_per_unit = 1;     ///< metres per unit-frame length
   int threads = 0;                ///< for the pairs' statics (0: all cores); the plan does not depend on it
@@ -39,6 +42,7 @@ struct HoistStats {
   int samples = 0, candidate_anchors = 0, candidate_pairs = 0;
   int solved_pairs = 0, feasible_pairs = 0, safe_pairs = 0;
   int form_found_pairs = 0;  ///< pairs the unmoved net could not hold whose loaded shape was found
+  int refined_pairs = 0;     ///< of the best pairs the unmoved net holds, those judged on their loaded shape
   double median_pair_ms = 0, pairs_per_second = 0;
   double stress_limit_pa = 0, working_stress_pa = 0;  ///< λ, and breaking stress / design factor
   double working_load_n = 0;                          ///< per rope
@@ -63,7 +67,8 @@ struct PairStatics {
   std::vector<double> edge_max_tension;
   double max_residual = 0;  ///< newtons
   int iterations = 0;
-  bool form_found = false;  ///< the unmoved net could not hold, so its loaded shape was sought
+  bool form_found = false;     ///< the loaded shape was sought (the unmoved net could not hold, or refining)
+  bool on_found_form = false;  ///< these figures are the form-found net's, not the unmoved one's
 };
 
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).

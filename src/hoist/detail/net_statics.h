@@ -19,6 +19,10 @@
 
 namespace ropenet::detail {
 
+// When a pair's loaded shape is found: never, where the unmoved net cannot hold it, or always
+// (then its figures are the found shape's wherever that holds).
+enum class FormFind { kNever, kWhereUnheld, kAlways };
+
 // What the statics of every pair share: the knots' ropes and contacts, read once.
 class NetStatics {
  public:
@@ -56,8 +60,8 @@ class NetStatics {
     return s[0] > 0 && s[1] > 0;
   }
 
-  // `form_find`: where the unmoved net cannot hold, find the loaded shape and judge that.
-  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight, bool form_find = true) const {
+  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
+                    FormFind form_find = FormFind::kWhereUnheld) const {
     PairStatics out;
     std::array<Vec3, 2> sling;
     for (int i = 0; i < 2; ++i) sling[i] = (lift - pair.anchors[i].position).normalized();
@@ -89,10 +93,17 @@ class NetStatics {
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
     CableSolution s = solve_cable_statics(cn);
-    if (!s.feasible && opt_.form_finding && form_find) {
+    const bool seek = opt_.form_finding && (form_find == FormFind::kAlways ||
+                                            (form_find == FormFind::kWhereUnheld && !s.feasible));
+    if (seek) {
       out.form_found = true;
       std::optional<CableSolution> lifted = solve_lifted(cn, positions);
-      if (lifted && (lifted->feasible || lifted->max_residual < s.max_residual)) s = std::move(*lifted);
+      // An unheld pair takes the found shape if it comes closer to balance; a held one only if
+      // that holds too.
+      if (lifted && (lifted->feasible || (!s.feasible && lifted->max_residual < s.max_residual))) {
+        s = std::move(*lifted);
+        out.on_found_form = true;
+      }
     }
     out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
     out.max_residual = std::max(s.max_residual, hook_residual);
