@@ -128,22 +128,35 @@ TEST(FormFinding, ARopeLiftedOffAFlatTopStandsAsATentOnItsEdges) {
   EXPECT_LE(lifted.max_residual, 1e-6 * 500);
 }
 
+// A model run up to tightening, and the hoist options its rope's clearance asks for.
+struct TightenedModel {
+  RunResult run;
+  HoistOptions hoist;
+  HoistResult plan(const HoistOptions& ho) const {  // at 100 kg
+    return plan_hoist(run.intake.surface, *run.net, run.intake.center_of_gravity, run.intake.up, 100, ho);
+  }
+};
+
+TightenedModel tightened(const std::string& input) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  TightenedModel m{run_pipeline(load_input(input), input, opt), {}};
+  m.hoist.rope_radius = rope_clearance_unit(m.run.intake, opt);
+  return m;
+}
+
 // The alligator's slings peel its rope off its back: the unmoved net's statics finds pairs that
 // hold, and with the tents form-found it finds more (48 → 53 at 100 kg, measured). (The hammer,
 // used here first, holds all its pairs unmoved once the contact forces are regularised: its
 // unmoved statics had ended on the iteration limit, not on a verdict.)
 TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
-  const std::string input = testing::mesh_path("alligator.obj");
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.net.has_value());
-  HoistOptions ho;
-  ho.rope_radius = rope_clearance_unit(r.intake, opt);
+  const TightenedModel model = tightened(testing::mesh_path("alligator.obj"));
+  ASSERT_TRUE(model.run.net.has_value());
+  HoistOptions ho = model.hoist;
   std::array<HoistResult, 2> plans;
   for (int with : {0, 1}) {
     ho.form_finding = with;
-    plans[with] = plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, 100, ho);
+    plans[with] = model.plan(ho);
   }
   EXPECT_EQ(plans[0].stats.form_found_pairs, 0);
   EXPECT_GT(plans[1].stats.form_found_pairs, 0);
@@ -152,22 +165,17 @@ TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
   EXPECT_LE(plans[1].stats.max_knot_residual, 1e-6);
 }
 
-
 // The unmoved net's V at an anchor comes from a closed-form law; the best pairs the unmoved net
 // holds are judged on their form-found (loaded) shape too, where that holds. The hammer holds
 // all its pairs unmoved, at 0.69 of the limit; on the loaded shape, 0.28 (measured).
 TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
-  const std::string input = testing::mesh_path("hammer.obj");
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.net.has_value());
-  HoistOptions ho;
-  ho.rope_radius = rope_clearance_unit(r.intake, opt);
+  const TightenedModel model = tightened(testing::mesh_path("hammer.obj"));
+  ASSERT_TRUE(model.run.net.has_value());
+  HoistOptions ho = model.hoist;
   std::array<HoistResult, 2> plans;
   for (int refined : {0, 1}) {
     ho.refined_pairs = refined ? 10 : 0;
-    plans[refined] = plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, 100, ho);
+    plans[refined] = model.plan(ho);
     ASSERT_TRUE(plans[refined].found);
     EXPECT_LE(plans[refined].stats.max_knot_residual, 1e-6);
   }
