@@ -147,6 +147,10 @@ void check_rotation(Context& c) {
     // either order; what is left must still be the file's order.
     if (geometry_allows_rotation(g, n, normal, c.opt.tangent_reach_unit, g.rotation[n], kBundleAngle)) {
       ++bundled;
+      // The geometry cannot tell the order of ropes side by side, so it cannot judge the turns
+      // there either: they are judged by the file's order (the one the rope is tied in). By the
+      // geometry's, the alligator's circuit seemed to go straight through its knot 7.
+      c.geometric_rotation[n].reset();
       continue;
     }
     if (!c.geometric_rotation[n]) ambiguous.push_back(n);

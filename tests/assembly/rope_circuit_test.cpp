@@ -107,5 +107,25 @@ TEST(RopeCircuit, BuiltInObjectsNetsPassValidate) {
   }
 }
 
+// Where a tightened net's ropes leave a knot side by side their order is the file's, not the
+// geometry's: the turns are judged by it (the alligator has three such knots; by the geometry's
+// order its rope seemed to go straight through knot 7).
+TEST(RopeCircuit, ATightenedNetWithRopesSideBySideTurnsAtEveryKnot) {
+  const std::string input = testing::mesh_path("alligator.obj");
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.net.has_value());
+  r.net->circuit = rope_circuit(*r.net, highest_knot(*r.net, r.intake.up)).steps;
+  const std::string dir = testing::scratch_dir("circuit") + "/side_by_side";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
+  bool side_by_side = false;
+  for (const auto& check : report.checks)
+    side_by_side |= check.name == "rotation" && check.detail.find("side by side") != std::string::npos;
+  EXPECT_TRUE(side_by_side) << "the case this test is for";
+}
+
 }  // namespace
 }  // namespace ropenet
