@@ -38,6 +38,20 @@ double max_of(const std::vector<double>& v) {
   return m;
 }
 
+// How a held pair ranks: safe (every edge under λ) beats unsafe; then the lower score — the
+// stress sum (eq. 13) if safe, else the largest stress (the least-bad plan).
+struct Rank {
+  bool safe = false;
+  double score = 1e300;
+};
+
+Rank rank_of(const PairStatics& s, const NetStatics& model, double area, const MaterialSpec& material,
+             const HoistOptions& opt) {
+  const double worst = max_of(s.edge_max_tension) / area;
+  const bool safe = worst <= material.stress_limit_pa;
+  return {safe, safe ? stress_sum(s, model, area, opt.meters_per_unit) : worst};
+}
+
 // Indices into a list of `count`: all of them, or `budget` evenly spread (deterministic).
 std::vector<size_t> evenly_spread(size_t count, int budget) {
   const size_t take = std::min(count, static_cast<size_t>(std::max(budget, 0)));
@@ -121,25 +135,20 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
 int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                    double weight, double area, const MaterialSpec& material, const HoistOptions& opt,
                    std::vector<PairStatics>& solved) {
-  struct Rank {
-    bool safe;
-    double score;
+  struct Held {
+    Rank rank;
     size_t index;
   };
-  std::vector<Rank> held;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const PairStatics& s = solved[i];
-    if (!s.feasible || s.on_found_form) continue;
-    const double worst = max_of(s.edge_max_tension) / area;
-    const bool safe = worst <= material.stress_limit_pa;
-    held.push_back({safe, safe ? stress_sum(s, model, area, opt.meters_per_unit) : worst, i});
-  }
-  std::sort(held.begin(), held.end(), [](const Rank& a, const Rank& b) {
-    return a.safe != b.safe ? a.safe : a.score != b.score ? a.score < b.score : a.index < b.index;
+  std::vector<Held> held;
+  for (size_t i = 0; i < pairs.size(); ++i)
+    if (solved[i].feasible && !solved[i].on_found_form) held.push_back({rank_of(solved[i], model, area, material, opt), i});
+  std::sort(held.begin(), held.end(), [](const Held& a, const Held& b) {
+    if (a.rank.safe != b.rank.safe) return a.rank.safe;
+    return a.rank.score != b.rank.score ? a.rank.score < b.rank.score : a.index < b.index;
   });
   if (static_cast<int>(held.size()) > opt.refined_pairs) held.resize(std::max(0, opt.refined_pairs));
   std::vector<const AnchorPair*> leaders;
-  for (const Rank& r : held) leaders.push_back(pairs[r.index]);
+  for (const Held& h : held) leaders.push_back(pairs[h.index]);
   std::vector<double> unused_ms;
   const std::vector<PairStatics> found = solve_pairs(model, leaders, std::vector<FormFind>(leaders.size(), FormFind::kAlways),
                                                      lift, up, weight, opt.threads, unused_ms);
@@ -207,11 +216,9 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
       ++st.solved_pairs;
       if (!s.feasible) continue;
       ++st.feasible_pairs;
-      const double worst = max_of(s.edge_max_tension) / area;
-      const bool safe = worst <= material->stress_limit_pa;
-      st.safe_pairs += safe;
-      const double score = safe ? stress_sum(s, model, area, opt.meters_per_unit) : worst;
-      if (better(safe, score, here)) here = {*pair, std::move(s), score, safe};
+      const Rank r = rank_of(s, model, area, *material, opt);
+      st.safe_pairs += r.safe;
+      if (better(r.safe, r.score, here)) here = {*pair, std::move(s), r.score, r.safe};
     }
     if (here.pair && better(here.safe, here.score, best)) {
       best = std::move(here);
