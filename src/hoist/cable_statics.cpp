@@ -47,6 +47,35 @@ void add_column_block(std::vector<Eigen::Triplet<double>>& entries, int row, int
     if (v[k] != 0) entries.emplace_back(row + k, column, v[k]);
 }
 
+// A balance that nothing acts in (a net lying in a plane, balanced across it by nothing, with
+// no load across it) asks 0 = 0; left in, the solver's row scaling would blow the round-off
+// in such a row up into a constraint. Such rows are dropped.
+SparseQp without_empty_rows(const SparseQp& qp) {
+  constexpr double kEmpty = 1e-12;
+  std::vector<double> largest(qp.A.rows(), 0.0);
+  for (int k = 0; k < qp.A.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(qp.A, k); it; ++it)
+      largest[it.row()] = std::max(largest[it.row()], std::abs(it.value()));
+  std::vector<int> kept(qp.A.rows(), -1);
+  int rows = 0;
+  for (int i = 0; i < qp.A.rows(); ++i)
+    if (largest[i] > kEmpty || std::abs(qp.b[i]) > kEmpty) kept[i] = rows++;
+  if (rows == qp.A.rows()) return qp;
+  SparseQp out;
+  out.q = qp.q;
+  out.c = qp.c;
+  out.b = Eigen::VectorXd::Zero(rows);
+  for (int i = 0; i < qp.A.rows(); ++i)
+    if (kept[i] >= 0) out.b[kept[i]] = qp.b[i];
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int k = 0; k < qp.A.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(qp.A, k); it; ++it)
+      if (kept[it.row()] >= 0) entries.emplace_back(kept[it.row()], it.col(), it.value());
+  out.A.resize(rows, qp.A.cols());
+  out.A.setFromTriplets(entries.begin(), entries.end());
+  return out;
+}
+
 }  // namespace
 
 CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
@@ -90,7 +119,7 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
 
   QpOptions options;
   options.tolerance = tolerance;
-  const QpResult r = solve_qp(qp, options);
+  const QpResult r = solve_qp(without_empty_rows(qp), options);
   CableSolution s;
   s.status = r.status;
   s.iterations = r.iterations;
@@ -109,6 +138,89 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
   }
   for (int m = 0; m < members; ++m) s.energy += 0.5 * net.members[m].compliance * s.tension[m] * s.tension[m];
   s.feasible = r.status == QpStatus::kOptimal && s.max_residual <= std::max(1e-6, 1e3 * tolerance) * scale;
+  return s;
+}
+
+namespace {
+
+// Members chained through pass-through nodes: for each member, the first member of its chain.
+struct Chains {
+  std::vector<int> head;
+  std::vector<char> pass_through;
+};
+
+int find_head(std::vector<int>& head, int m) {
+  while (head[m] != m) m = head[m] = head[head[m]];
+  return m;
+}
+
+Chains chain_members(const CableNetwork& net) {
+  const size_t n = net.nodes.size();
+  std::vector<std::vector<int>> at(n);
+  for (size_t m = 0; m < net.members.size(); ++m) {
+    at[net.members[m].a].push_back(static_cast<int>(m));
+    at[net.members[m].b].push_back(static_cast<int>(m));
+  }
+  Chains c{std::vector<int>(net.members.size()), std::vector<char>(n, 0)};
+  for (size_t m = 0; m < c.head.size(); ++m) c.head[m] = static_cast<int>(m);
+  for (size_t i = 0; i < n; ++i) {
+    const CableNode& node = net.nodes[i];
+    if (node.fixed || !node.reactions.empty() || node.load.norm() > 0 || at[i].size() != 2 || at[i][0] == at[i][1]) continue;
+    const int a = find_head(c.head, at[i][0]), b = find_head(c.head, at[i][1]);
+    if (a == b) continue;  // a closed loop in the air: leave its last node be
+    c.head[std::max(a, b)] = std::min(a, b);
+    c.pass_through[i] = 1;
+  }
+  return c;
+}
+
+}  // namespace
+
+CableSolution solve_cable_statics_of_form(const CableNetwork& net, double tolerance) {
+  Chains c = chain_members(net);
+  // The merged network: the nodes that are not passed through, one member per chain, running
+  // from the chain's end at one kept node to its end at the other.
+  CableNetwork merged;
+  std::vector<int> node_index(net.nodes.size(), -1);
+  for (size_t i = 0; i < net.nodes.size(); ++i)
+    if (!c.pass_through[i]) {
+      node_index[i] = static_cast<int>(merged.nodes.size());
+      merged.nodes.push_back(net.nodes[i]);
+    }
+  std::vector<int> chain_of(net.members.size(), -1), chain_member;
+  for (size_t m = 0; m < net.members.size(); ++m) {
+    const int h = find_head(c.head, static_cast<int>(m));
+    if (chain_of[h] < 0) {
+      chain_of[h] = static_cast<int>(merged.members.size());
+      merged.members.push_back(CableMember{-1, -1, Vec3::Zero(), Vec3::Zero(), 0});
+    }
+    chain_of[m] = chain_of[h];
+    CableMember& chain = merged.members[chain_of[m]];
+    const CableMember& mem = net.members[m];
+    chain.compliance += mem.compliance;
+    for (int end = 0; end < 2; ++end) {
+      const int node = end == 0 ? mem.a : mem.b;
+      if (c.pass_through[node]) continue;
+      const Vec3& direction = end == 0 ? mem.direction_at_a : mem.direction_at_b;
+      if (chain.a < 0) {
+        chain.a = node_index[node];
+        chain.direction_at_a = direction;
+      } else {
+        chain.b = node_index[node];
+        chain.direction_at_b = direction;
+      }
+    }
+  }
+  CableSolution s = solve_cable_statics(merged, tolerance);
+  std::vector<double> per_chain = std::move(s.tension);
+  s.tension.assign(net.members.size(), 0.0);
+  for (size_t m = 0; m < net.members.size(); ++m) s.tension[m] = per_chain[chain_of[m]];
+  if (s.worst_node >= 0)
+    for (size_t i = 0; i < node_index.size(); ++i)
+      if (node_index[i] == s.worst_node) {
+        s.worst_node = static_cast<int>(i);
+        break;
+      }
   return s;
 }
 

@@ -54,4 +54,11 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
 /// Solves the statics. `tolerance` is relative to the largest load.
 CableSolution solve_cable_statics(const CableNetwork& network, double tolerance = 1e-9);
 
+/// The same on a network whose geometry was found rather than built (a form-found net): there a
+/// node in the air that a rope only passes through (two members, no load, no contact) is
+/// straight only to the form-finding's tolerance, and taken as it is, the few millionths of a
+/// radian its rope bends by would have to balance with no tension at all. Such a node's two
+/// members are solved as one rope; the solution gives each member its rope's tension.
+CableSolution solve_cable_statics_of_form(const CableNetwork& network, double tolerance = 1e-9);
+
 }  // namespace ropenet
