@@ -8,8 +8,10 @@
 // Contact is an active set over rounds. A node resting on the object stays where it is — its
 // friction holds it; the QP afterwards checks that it can — until the ropes to lifted nodes and
 // its load pull it off; then it moves freely. A lifted node that comes down on the object rests
-// where it landed. Sliding is not followed (a node pulled along the surface beyond its friction
-// stays, and the QP then says the pair slips): see docs/design-notes.md.
+// where it landed. Sliding with friction is not followed (a node pulled along the surface
+// beyond its friction stays, and the QP then says the pair slips); what is, for pairs that do
+// not hold so, is the whole net sliding on a frictionless object (`FormFindingOptions::sliding`,
+// `slide` below): a balance that any friction admits. See docs/design-notes.md.
 #include "hoist/detail/form_finding.h"
 
 #include <Eigen/SparseCholesky>
@@ -24,9 +26,13 @@ namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 
 constexpr int kNewtonSteps = 200;
+// Over all of a slide's rounds: the boxes' slides that hold take 60–130; the ones that take
+// more have not held (a net whose frictionless slide does not settle).
+constexpr int kSlideSteps = 250;
 // Newton may stall short of its tolerance; that close, the QP on the found geometry settles
 // the last digits (or says the pair does not hold).
 constexpr double kStalled = 100;
+constexpr double kLeastMove = 1e-12;   // unit frame: a Newton step shorter than this is a stall
 constexpr double kSoftStretch = 1e-6;  // unit frame: see soft_hinge
 constexpr double kSoftContact = 1e-6;  // unit frame
 
@@ -40,6 +46,9 @@ struct Problem {
   std::vector<NodeState> state;
   std::vector<int> row;  // node → its position's first unknown, or -1 when it stays put
   int rows = 0;          // 3 per moving node
+  // Sliding: nodes held on the offset surface, whose contact is that constraint, not a spring.
+  const std::vector<char>* held_on = nullptr;
+  bool springs_at(size_t i) const { return row[i] >= 0 && !(held_on && (*held_on)[i]); }
 };
 
 // A one-sided spring of stiffness k at an extension s: nothing for s ≤ 0, cubic over the first
@@ -79,8 +88,9 @@ double energy(const Problem& p, const std::vector<Vec3>& x) {
   }
   for (size_t i = 0; i < x.size(); ++i) {
     if (p.row[i] < 0) continue;
+    e -= p.net.nodes[i].load.dot(x[i]);
     Vec3 n;
-    e += contact_spring(p, x[i], n).energy - p.net.nodes[i].load.dot(x[i]);
+    if (p.springs_at(i)) e += contact_spring(p, x[i], n).energy;
   }
   return e;
 }
@@ -128,6 +138,10 @@ void gradient_and_hessian(const Problem& p, const std::vector<Vec3>& x, Eigen::V
   for (size_t i = 0; i < x.size(); ++i) {
     const int r = p.row[i];
     if (r < 0) continue;
+    if (!p.springs_at(i)) {
+      g.segment<3>(r) -= p.net.nodes[i].load;
+      continue;
+    }
     Vec3 n;
     const Hinge contact = contact_spring(p, x[i], n);
     g.segment<3>(r) -= p.net.nodes[i].load + contact.force * n;
@@ -165,6 +179,7 @@ bool balance_moving_nodes(const Problem& p, double tolerance, double max_step, s
     if (ldlt.info() != Eigen::Success) return false;
     Eigen::VectorXd dx = ldlt.solve(-g);
     const double longest = largest_per_node(dx);
+    if (longest < kLeastMove) return worst <= kStalled * tolerance;  // damped to a standstill
     if (longest > max_step) dx *= max_step / longest;
     const double e0 = energy(p, x), slope = g.dot(dx);
     if (slope >= 0) return worst <= kStalled * tolerance;
@@ -183,12 +198,184 @@ bool balance_moving_nodes(const Problem& p, double tolerance, double max_step, s
   return largest_per_node(g) <= kStalled * tolerance;
 }
 
+// Each member pulls along its chord at the found positions.
+void align_members(CableNetwork& net, const std::vector<Vec3>& positions) {
+  for (CableMember& m : net.members) {
+    const Vec3 chord = positions[m.b] - positions[m.a];
+    m.direction_at_a = chord.norm() > 0 ? Vec3(chord.normalized()) : Vec3::Zero();
+    m.direction_at_b = -m.direction_at_a;
+  }
+}
+
 void number_unknowns(Problem& p) {
   p.rows = 0;
   for (size_t i = 0; i < p.state.size(); ++i) {
     p.row[i] = p.state[i] == NodeState::kMoving ? p.rows : -1;
     if (p.row[i] >= 0) p.rows += 3;
   }
+}
+
+// Sliding on a frictionless object. A node on it moves in its offset surface — two unknowns,
+// its tangent plane's, and put back on the surface after each step (a contact spring alone
+// would make every tangential Newton step on a curved face dig in by its curvature) — until its
+// ropes pull it off; the others move freely, a contact spring catching one that lands.
+struct Sliding {
+  std::vector<char> on;                                // rests on the object
+  std::vector<Vec3> normal;                            // of the offset surface, where it does
+  std::vector<Eigen::Matrix<double, 3, 2>> tangents;  // of the tangent plane there
+  std::vector<int> column;                             // first reduced unknown, -1 if fixed
+  int columns = 0;
+};
+
+// x put on the offset surface at `clearance`; `normal` is the surface's there.
+Vec3 put_on(const SurfaceDistance& distance, const Vec3& x, double clearance, Vec3& normal) {
+  const SurfaceDistance::Query q = distance.query(x);
+  normal = offset_normal(q, x);
+  const Vec3 on = q.closest + clearance * normal;
+  // In a concave corner one projection may land short of the clearance.
+  if (distance.query(on).signed_distance >= clearance - 1e-9) return on;
+  const Vec3 out = distance.push_out(on, clearance);
+  normal = offset_normal(distance.query(out), out);
+  return out;
+}
+
+void number_sliding_unknowns(const Problem& p, Sliding& s) {
+  s.columns = 0;
+  for (size_t i = 0; i < s.on.size(); ++i) {
+    s.column[i] = p.row[i] < 0 ? -1 : s.columns;
+    if (p.row[i] < 0) continue;
+    if (s.on[i]) {
+      const Vec3& n = s.normal[i];
+      const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+      s.tangents[i].col(0) = t1;
+      s.tangents[i].col(1) = t2;
+    }
+    s.columns += s.on[i] ? 2 : 3;
+  }
+}
+
+// The map from reduced unknowns to the moving nodes' displacements.
+SpMat sliding_basis(const Problem& p, const Sliding& s) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (size_t i = 0; i < s.column.size(); ++i) {
+    const int r = p.row[i], c = s.column[i];
+    if (r < 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      if (!s.on[i]) entries.emplace_back(r + k, c + k, 1.0);
+      else
+        for (int j = 0; j < 2; ++j) entries.emplace_back(r + k, c + j, s.tangents[i](k, j));
+    }
+  }
+  SpMat t(p.rows, s.columns);
+  t.setFromTriplets(entries.begin(), entries.end());
+  return t;
+}
+
+double largest_reduced(const Sliding& s, const Eigen::VectorXd& v) {
+  double worst = 0;
+  for (size_t i = 0; i < s.column.size(); ++i)
+    if (s.column[i] >= 0) worst = std::max(worst, v.segment(s.column[i], s.on[i] ? 2 : 3).norm());
+  return worst;
+}
+
+// Damped Newton in the reduced unknowns; true once every node balances along the surface (on
+// it) or wholly (off it) within `tolerance`.
+bool slide_to_balance(const Problem& p, Sliding& s, double tolerance, double max_step, std::vector<Vec3>& x, int& steps,
+                      int budget) {
+  const int last = steps + budget;
+  Eigen::SimplicialLDLT<SpMat> ldlt;
+  Eigen::VectorXd g;
+  SpMat h;
+  const double least_damping = 1e-12 * p.contact_stiffness;
+  double damping = least_damping;
+  while (steps < last) {
+    number_sliding_unknowns(p, s);
+    const SpMat t = sliding_basis(p, s);
+    gradient_and_hessian(p, x, g, h);
+    const Eigen::VectorXd gr = t.transpose() * g;
+    const double worst = largest_reduced(s, gr);
+    if (worst <= tolerance) return true;
+    ++steps;
+    SpMat hr = t.transpose() * h * t;
+    for (int k = 0; k < s.columns; ++k) hr.coeffRef(k, k) += damping;
+    ldlt.compute(hr);
+    if (ldlt.info() != Eigen::Success) return false;
+    Eigen::VectorXd dr = ldlt.solve(-gr);
+    const double longest = largest_reduced(s, dr);
+    if (longest < kLeastMove) return worst <= kStalled * tolerance;
+    if (longest > max_step) dr *= max_step / longest;
+    const Eigen::VectorXd dx = t * dr;
+    const double e0 = energy(p, x), slope = gr.dot(dr);
+    if (slope >= 0) return worst <= kStalled * tolerance;
+    std::vector<Vec3> trial = x, normals = s.normal;
+    double step = 1;
+    for (; step > 1e-10; step *= 0.5) {
+      for (size_t i = 0; i < x.size(); ++i) {
+        if (p.row[i] < 0) continue;
+        trial[i] = x[i] + step * dx.segment<3>(p.row[i]);
+        if (s.on[i]) trial[i] = put_on(p.distance, trial[i], p.clearance, normals[i]);
+      }
+      if (energy(p, trial) <= e0 + 1e-4 * step * slope) break;
+    }
+    if (step <= 1e-10) return worst <= kStalled * tolerance;
+    x = std::move(trial);
+    s.normal = std::move(normals);
+    damping = step < 1 ? std::min(damping * 10, p.contact_stiffness) : std::max(least_damping, damping / 4);
+  }
+  return false;
+}
+
+// Every node free to slide, the object frictionless: the least energy is a balance that any
+// friction admits. Nodes that rest on the object at it take its friction pyramid there.
+bool slide(Problem& p, const FormFindingOptions& opt, double tolerance, const std::vector<std::vector<int>>& members_at,
+           CableNetwork& net, std::vector<Vec3>& positions, FormFindingStats& st) {
+  const size_t n = net.nodes.size();
+  number_unknowns(p);
+  Sliding s{std::vector<char>(n, 0), std::vector<Vec3>(n, Vec3::Zero()), std::vector<Eigen::Matrix<double, 3, 2>>(n),
+            std::vector<int>(n, -1), 0};
+  p.held_on = &s.on;
+  for (size_t i = 0; i < n; ++i) {
+    s.on[i] = p.row[i] >= 0 && !net.nodes[i].reactions.empty();
+    if (s.on[i]) positions[i] = put_on(p.distance, positions[i], p.clearance, s.normal[i]);
+  }
+  // Normal push of the object on a node resting on it (negative: its ropes pull it off).
+  auto push_on = [&](size_t i, Vec3& normal) {
+    normal = s.normal[i];
+    return -rope_force_on(p, static_cast<int>(i), positions, members_at).dot(normal);
+  };
+  bool balanced = false;
+  for (st.rounds = 0; st.rounds < opt.max_rounds; ++st.rounds) {
+    balanced = slide_to_balance(p, s, tolerance, opt.step, positions, st.newton_steps, kSlideSteps - st.newton_steps);
+    if (!balanced) break;
+    bool changed = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (p.row[i] < 0) continue;
+      Vec3 normal;
+      if (s.on[i] && push_on(i, normal) < -tolerance) {
+        s.on[i] = 0;  // pulled off
+        ++st.freed;
+        changed = true;
+      } else if (!s.on[i] && contact_spring(p, positions[i], normal).force > tolerance) {
+        s.on[i] = 1;  // landed
+        positions[i] = put_on(p.distance, positions[i], p.clearance, s.normal[i]);
+        ++st.landed;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  st.converged = balanced && st.rounds < opt.max_rounds;
+  for (size_t i = 0; i < n; ++i) {
+    if (p.row[i] < 0) continue;
+    Vec3 normal;
+    const double pressure = s.on[i] ? std::max(0.0, push_on(i, normal)) : contact_spring(p, positions[i], normal).force;
+    net.nodes[i].reactions.clear();
+    if (pressure > tolerance)
+      net.nodes[i].reactions = friction_pyramid(normal, opt.friction, rope_force_on(p, static_cast<int>(i), positions, members_at));
+  }
+  align_members(net, positions);
+  p.held_on = nullptr;
+  return st.converged;
 }
 
 }  // namespace
@@ -212,9 +399,10 @@ bool find_lifted_form(const SurfaceDistance& distance, const FormFindingOptions&
     members_at[net.members[m].b].push_back(static_cast<int>(m));
   }
   for (int i = 0; i < n; ++i)
-    p.state[i] = net.nodes[i].fixed             ? NodeState::kFixed
-                 : net.nodes[i].reactions.empty() ? NodeState::kMoving
-                                                  : NodeState::kResting;
+    p.state[i] = net.nodes[i].fixed                              ? NodeState::kFixed
+                 : opt.sliding || net.nodes[i].reactions.empty() ? NodeState::kMoving
+                                                                  : NodeState::kResting;
+  if (opt.sliding) return slide(p, opt, tolerance, members_at, net, positions, st);
   std::vector<char> landed(n, 0);  // a node that came down rests for good (no flicker)
   bool balanced = false;
   for (st.rounds = 0; st.rounds < opt.max_rounds; ++st.rounds) {
@@ -247,11 +435,8 @@ bool find_lifted_form(const SurfaceDistance& distance, const FormFindingOptions&
   st.converged = balanced && st.rounds < opt.max_rounds;
   for (int i = 0; i < n; ++i)
     if (p.state[i] == NodeState::kMoving) net.nodes[i].reactions.clear();
-  for (CableMember& m : net.members) {
-    const Vec3 chord = positions[m.b] - positions[m.a];
-    m.direction_at_a = chord.norm() > 0 ? Vec3(chord.normalized()) : Vec3::Zero();
-    m.direction_at_b = -m.direction_at_a;
-  }
+  align_members(net, positions);
+  p.held_on = nullptr;
   return st.converged;
 }
 

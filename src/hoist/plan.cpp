@@ -123,6 +123,9 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
   for (double t : best.statics.edge_max_tension) plan.edge_stress_pa.push_back(t / area);
   plan.max_stress_pa = max_of(plan.edge_stress_pa);
   plan.valid = best.safe;
+  plan.loaded_shape = best.statics.slid;
+  plan.loaded_hook = best.statics.loaded_hook;
+  plan.loaded_anchors = best.statics.loaded_anchors;
   plan.material.name = m.name;
   plan.material.diameter_m = opt.rope_diameter_m;
   plan.material.yield_pa = m.stress_limit_pa;
@@ -159,6 +162,30 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
       ++refined;
     }
   return refined;
+}
+
+// At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
+// holds may hold once the whole net slides: the `budget` closest to balance are slid, and take
+// the slid shape's figures where it holds. Returns how many were slid; `held` counts those.
+int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
+                  double weight, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
+  std::vector<size_t> unheld;
+  for (size_t i = 0; i < pairs.size(); ++i)
+    if (!solved[i].feasible) unheld.push_back(i);
+  std::stable_sort(unheld.begin(), unheld.end(),
+                   [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
+  if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
+  std::vector<const AnchorPair*> leaders;
+  for (size_t i : unheld) leaders.push_back(pairs[i]);
+  std::vector<double> unused_ms;
+  const std::vector<PairStatics> slid =
+      solve_pairs(model, leaders, std::vector<FormFind>(leaders.size(), FormFind::kSlide), lift, up, weight, threads, unused_ms);
+  for (size_t k = 0; k < unheld.size(); ++k)
+    if (slid[k].feasible) {
+      solved[unheld[k]] = slid[k];
+      ++held;
+    }
+  return static_cast<int>(unheld.size());
 }
 
 }  // namespace
@@ -209,6 +236,13 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     solving_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const PairStatics& s : solved) st.form_found_pairs += s.form_found;
     if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
+    const bool any_safe = std::any_of(solved.begin(), solved.end(), [&](const PairStatics& s) {
+      return s.feasible && rank_of(s, model, area, *material, opt).safe;
+    });
+    // A net whose slides have not held at one height seldom holds slid at another.
+    const bool slides_hold = st.slid_held > 0 || st.slid_pairs < opt.slid_pairs;
+    if (opt.form_finding && !any_safe && slides_hold)
+      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.threads, solved, st.slid_held);
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {
       const AnchorPair* pair = pairs[i];
@@ -234,6 +268,8 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     st.max_knot_residual = best.statics.max_residual / std::max(weight, 1e-12);
     st.stress_sum = stress_sum(best.statics, model, area, opt.meters_per_unit);
     st.chosen_form_found = best.statics.on_found_form;
+    st.chosen_slid = best.statics.slid;
+    if (best.statics.slid) result.plan.tilt_deg = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
   } else {
     result.plan.material.name = material->name;
     result.plan.material.diameter_m = opt.rope_diameter_m;

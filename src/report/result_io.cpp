@@ -112,7 +112,7 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
     anchors.push_back({{"position", vec(frame.to_model(a.position))}, {"edge", a.edge}});
   json tensions = json::array();
   for (const auto& t : h.edge_tension_n) tensions.push_back({t[0], t[1]});
-  return {{"lift_point", vec(frame.to_model(h.lift_point))},
+  json out = {{"lift_point", vec(frame.to_model(h.lift_point))},
           {"center_of_gravity", vec(frame.to_model(h.center_of_gravity))},
           {"mass_kg", h.mass_kg},
           {"anchors", anchors},
@@ -126,6 +126,11 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
           {"max_stress_pa", h.max_stress_pa},
           {"valid", h.valid},
           {"reinforcement_rounds", h.reinforcement_rounds}};
+  if (h.loaded_shape)
+    out["loaded_shape"] = {{"hook", vec(frame.to_model(h.loaded_hook))},
+                           {"anchors", {vec(frame.to_model(h.loaded_anchors[0])), vec(frame.to_model(h.loaded_anchors[1]))}},
+                           {"tilt_deg", h.tilt_deg}};
+  return out;
 }
 
 json hoist_stats_json(const HoistStats& s) {
@@ -137,6 +142,9 @@ json hoist_stats_json(const HoistStats& s) {
           {"solved_pairs", s.solved_pairs},
           {"form_found_pairs", s.form_found_pairs},
           {"refined_pairs", s.refined_pairs},
+          {"slid_pairs", s.slid_pairs},
+          {"slid_held", s.slid_held},
+          {"chosen_slid", s.chosen_slid},
           {"feasible_pairs", s.feasible_pairs},
           {"safe_pairs", s.safe_pairs},
           {"median_pair_ms", s.median_pair_ms},
@@ -487,6 +495,13 @@ HoistPlan read_hoist(const json& h) {
   plan.max_stress_pa = h.at("max_stress_pa").get<double>();
   plan.valid = h.at("valid").get<bool>();
   plan.reinforcement_rounds = h.value("reinforcement_rounds", 0);
+  if (h.contains("loaded_shape")) {
+    const json& l = h.at("loaded_shape");
+    plan.loaded_shape = true;
+    plan.loaded_hook = read_vec(l.at("hook"), "loaded_shape.hook");
+    for (int i = 0; i < 2; ++i) plan.loaded_anchors[i] = read_vec(l.at("anchors").at(i), "loaded_shape.anchors");
+    plan.tilt_deg = l.value("tilt_deg", 0.0);
+  }
   return plan;
 }
 

@@ -338,7 +338,11 @@ void check_hoist(Context& c) {
   if (std::abs(s1.cross(s2).normalized().dot(up)) > c.opt.vertical_plane_tol)
     problems.push_back("the slings and the plumb line are not in one vertical plane");
   const double weight = h.mass_kg * kGravity;
-  const Vec3 net_force = h.sling_tension_n[0] * s1 + h.sling_tension_n[1] * s2 + weight * up;
+  // A plan on the net slid into its loaded shape balances the hook along the loaded slings.
+  const Vec3 hook = h.loaded_shape ? fr.to_unit(h.loaded_hook) : lift;
+  const Vec3 l1 = h.loaded_shape ? Vec3((fr.to_unit(h.loaded_anchors[0]) - hook).normalized()) : s1;
+  const Vec3 l2 = h.loaded_shape ? Vec3((fr.to_unit(h.loaded_anchors[1]) - hook).normalized()) : s2;
+  const Vec3 net_force = h.sling_tension_n[0] * l1 + h.sling_tension_n[1] * l2 + weight * up;
   if (net_force.norm() > c.opt.hook_balance_rel * std::max(weight, 1e-12))
     problems.push_back("the hook is not in balance (residual " + num(net_force.norm()) + " N)");
   double max_stress = 0;

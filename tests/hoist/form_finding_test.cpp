@@ -128,6 +128,72 @@ TEST(FormFinding, ARopeLiftedOffAFlatTopStandsAsATentOnItsEdges) {
   EXPECT_LE(lifted.max_residual, 1e-6 * 500);
 }
 
+// A loop round a box, in a vertical plane, lifted at the middle of its top by a sling to a hook
+// that the weight pulls up. On a frictionless box the loop slides until it stands as a tent on
+// the top's edges, the sling carries the weight, and the two ropes of the tent carry it at
+// their angle: 2 t sin φ = W.
+TEST(FormFinding, ALoopRoundABoxSlidesIntoATentWithOneTension) {
+  const TriMesh box = unit_box();
+  const SurfaceDistance distance(box);
+  const double c = 0.005, r = c / std::sqrt(2.0), weight = 500;
+  CableNetwork net;
+  std::vector<Vec3> x;
+  auto add_node = [&](const Vec3& p, const Vec3& normal) {
+    CableNode node;
+    if (normal.norm() > 0) node.reactions = friction_pyramid(normal.normalized(), 0.3, Vec3::UnitX());
+    net.nodes.push_back(node);
+    x.push_back(p);
+    return static_cast<int>(x.size()) - 1;
+  };
+  // Round the box in the plane y = 0: top (left to right), right side, bottom, left side.
+  std::vector<int> loop;
+  for (int k = -4; k <= 4; ++k) loop.push_back(add_node(Vec3(0.1 * k, 0, 0.5 + c), Vec3::UnitZ()));
+  loop.push_back(add_node(Vec3(0.5 + r, 0, 0.5 + r), Vec3(1, 0, 1)));
+  for (int k = 4; k >= -4; --k) loop.push_back(add_node(Vec3(0.5 + c, 0, 0.1 * k), Vec3::UnitX()));
+  loop.push_back(add_node(Vec3(0.5 + r, 0, -0.5 - r), Vec3(1, 0, -1)));
+  for (int k = 4; k >= -4; --k) loop.push_back(add_node(Vec3(0.1 * k, 0, -0.5 - c), -Vec3::UnitZ()));
+  loop.push_back(add_node(Vec3(-0.5 - r, 0, -0.5 - r), Vec3(-1, 0, -1)));
+  for (int k = -4; k <= 4; ++k) loop.push_back(add_node(Vec3(-0.5 - c, 0, 0.1 * k), -Vec3::UnitX()));
+  loop.push_back(add_node(Vec3(-0.5 - r, 0, 0.5 + r), Vec3(-1, 0, 1)));
+  const int apex = loop[4];
+  const int hook = add_node(Vec3(0, 0, 0.9), Vec3::Zero());
+  net.nodes[hook].load = Vec3(0, 0, weight);
+  std::vector<double> rest;
+  for (size_t i = 0; i < loop.size(); ++i) add_member(net, rest, x, loop[i], loop[(i + 1) % loop.size()]);
+  const size_t sling = net.members.size();
+  add_member(net, rest, x, apex, hook);
+
+  detail::FormFindingOptions opt;
+  opt.axial_stiffness = 2e5;
+  opt.clearance = c;
+  opt.step = 0.05;
+  opt.sliding = true;
+  detail::FormFindingStats stats;
+  ASSERT_TRUE(detail::find_lifted_form(distance, opt, rest, net, x, &stats));
+  const CableSolution s = solve_cable_statics_of_form(net);
+  ASSERT_TRUE(s.feasible);
+  EXPECT_LE(s.max_residual, 1e-6 * weight);
+  EXPECT_NEAR(s.tension[sling], weight, 1e-6 * weight);
+  // The top's rope points have left it; the bottom edges bear on the box.
+  EXPECT_GT(x[apex].z(), 0.5 + 10 * c);
+  for (int k = 1; k <= 7; ++k) EXPECT_TRUE(net.nodes[loop[k]].reactions.empty()) << k;
+  int pressing_below = 0;  // a straight rope on a flat face presses on nothing: the edges carry
+  for (size_t i = 0; i < x.size(); ++i) pressing_below += x[i].z() < 0 && !net.nodes[i].reactions.empty();
+  EXPECT_GE(pressing_below, 2);
+  // The tent's two ropes carry the weight at their angle. Round the box the tension changes by
+  // the friction the statics may use at the rope points (a capstan: no more than e^{μπ} over
+  // the turn from the tent to the bottom) and by the chords that cut the box's edges between
+  // rope points on two faces (the few per cent above the tent's, measured 17 %).
+  const double t = s.tension[3];
+  for (size_t m = 0; m < sling; ++m) {
+    EXPECT_LE(s.tension[m], 1.25 * t) << m;
+    EXPECT_GE(s.tension[m], std::exp(-0.3 * M_PI) * t) << m;
+  }
+  const Vec3 leg = (x[loop[3]] - x[apex]).normalized();
+  EXPECT_NEAR(2 * t * -leg.z(), weight, 1e-4 * weight);
+  EXPECT_EQ(s.tension[3], s.tension[4]);  // a symmetric tent
+}
+
 // A model run up to tightening, and the hoist options its rope's clearance asks for.
 struct TightenedModel {
   RunResult run;
@@ -184,6 +250,36 @@ TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
   EXPECT_GT(plans[1].stats.refined_pairs, 0);
   EXPECT_TRUE(plans[1].stats.chosen_form_found);
   EXPECT_EQ(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);  // judged again, not added
+}
+
+// A net on a box lifted at two anchors on its top: the slings peel the top into a tent whose
+// ropes pull the rims along the faces, which no friction holds with the net where it lay, so no
+// pair holds on the unmoved or the lifted net. Slid on the frictionless box — the slings tied
+// to a hook the weight pulls up — the net balances, and the plan is safe; the hook balances
+// along the loaded slings, and the box hangs a few degrees off level.
+TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
+  const TightenedModel model = tightened("shape:cube");
+  ASSERT_TRUE(model.run.net.has_value());
+  HoistOptions ho = model.hoist;
+  ho.slid_pairs = 0;
+  const HoistResult stuck = model.plan(ho);
+  EXPECT_EQ(stuck.stats.feasible_pairs, 0);
+  ho.slid_pairs = 8;
+  const HoistResult slid = model.plan(ho);
+  ASSERT_TRUE(slid.found);
+  EXPECT_TRUE(slid.plan.valid);
+  EXPECT_GT(slid.stats.slid_held, 0);
+  EXPECT_TRUE(slid.stats.chosen_slid);
+  EXPECT_TRUE(slid.plan.loaded_shape);
+  EXPECT_LE(slid.stats.max_knot_residual, 1e-6);
+  const double weight = 100 * kGravity;
+  const Vec3 up = model.run.intake.up.normalized();
+  Vec3 hook_force = weight * up;
+  for (int i = 0; i < 2; ++i)
+    hook_force += slid.plan.sling_tension_n[i] * (slid.plan.loaded_anchors[i] - slid.plan.loaded_hook).normalized();
+  EXPECT_LE(hook_force.norm(), 1e-6 * weight);
+  EXPECT_GT(slid.plan.tilt_deg, 0);
+  EXPECT_LT(slid.plan.tilt_deg, 10);
 }
 
 }  // namespace

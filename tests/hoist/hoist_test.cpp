@@ -200,8 +200,10 @@ TEST(HoistPlan, EveryCandidatePairMeetsTheRiggingRules) {
 TEST(HoistPlan, PlansOnBalancedNetsHoldAndPassValidate) {
   // The sphere model's slings pull across its ropes: it holds only since a pressed-on V's
   // pieces run as shortest ropes to the edge's knots (before, no pair of it held).
+  // The built-in cube holds only once its net slides (its plan's hook balances along the
+  // loaded slings, which validate checks).
   for (const std::string input : {std::string("shape:sphere"), std::string("shape:capsule"), std::string("shape:dumbbell"),
-                                  std::string("shape:torus"), testing::mesh_path("sphere.obj")}) {
+                                  std::string("shape:torus"), testing::mesh_path("sphere.obj"), std::string("shape:cube")}) {
     SCOPED_TRACE(input);
     RunOptions opt;
     opt.mass_kg = 100;

@@ -172,6 +172,22 @@ TEST(Validate, HoistPlanChecks) {
   bad = r;
   bad.hoist->lift_point.z() += 0.5;  // slings too steep
   EXPECT_EQ(status_of(validate_written(bad), "hoist"), Status::kFail);
+
+  // A plan on a net slid into its loaded shape balances the hook along the loaded slings: the
+  // hook 0.05 off the plumb line, the slings' tensions solved for it, pass; the unloaded
+  // slings' tensions with that hook do not.
+  RunResult slid = r;
+  HoistPlan& l = *slid.hoist;
+  l.loaded_shape = true;
+  l.loaded_anchors = {a1 + Vec3(0, 0, 0.02), a2 + Vec3(0, 0, 0.02)};
+  l.loaded_hook = h.lift_point + Vec3(0.05, 0, -0.01);
+  Eigen::Matrix<double, 3, 2> legs;
+  for (int i = 0; i < 2; ++i) legs.col(i) = (l.loaded_anchors[i] - l.loaded_hook).normalized();
+  const Eigen::Vector2d loaded = legs.colPivHouseholderQr().solve(Vec3(0, 0, -weight));
+  EXPECT_EQ(status_of(validate_written(slid), "hoist"), Status::kFail);  // unloaded slings' tensions
+  l.sling_tension_n = {loaded[0], loaded[1]};
+  const auto slid_report = validate_written(slid);
+  EXPECT_EQ(status_of(slid_report, "hoist"), Status::kPass) << slid_report.text();
 }
 
 }  // namespace

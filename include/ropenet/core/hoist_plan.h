@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,21 @@ struct HoistPlan {
   double max_stress_pa = 0;
   bool valid = false;
   int reinforcement_rounds = 0;
+  /// Where the statics is of the whole net slid into its loaded shape: the hook and the anchors
+  /// there. The slings' tensions balance the weight along those; the hook is off the plumb line
+  /// by as much as the object will tilt when it hangs.
+  bool loaded_shape = false;
+  Vec3 loaded_hook = Vec3::Zero();
+  std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
+  double tilt_deg = 0;  ///< see hanging_tilt
 };
+
+/// The object's tilt when it hangs from a hook at `hook` (radians): the angle at the centre of
+/// gravity between the vertical and the hook.
+inline double hanging_tilt(const Vec3& hook, const Vec3& center_of_gravity, const Vec3& up) {
+  const Vec3 u = up.normalized(), d = hook - center_of_gravity;
+  return std::atan2((d - d.dot(u) * u).norm(), d.dot(u));
+}
 
 /// Standard gravity, m/s².
 constexpr double kGravity = 9.80665;

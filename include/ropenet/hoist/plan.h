@@ -29,6 +29,11 @@ struct HoistOptions {
   /// The best pairs the unmoved net holds are form-found too, and judged on their loaded shape
   /// where it holds: at most this many per lift height.
   int refined_pairs = 10;
+  /// At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
+  /// holds, closest to balance first, are slid (the whole net on a frictionless object): at
+  /// most this many per height — and no more once that many have been slid and none held
+  /// (30–300 ms each).
+  int slid_pairs = 8;
   double rope_radius = 0.005;     ///< unit frame: contact is within this + 1e-3 of the surface
   double meters_per_unit = 1;     ///< metres per unit-frame length
   int threads = 0;                ///< for the pairs' statics (0: all cores); the plan does not depend on it
@@ -43,12 +48,15 @@ struct HoistStats {
   int solved_pairs = 0, feasible_pairs = 0, safe_pairs = 0;
   int form_found_pairs = 0;  ///< pairs the unmoved net could not hold whose loaded shape was found
   int refined_pairs = 0;     ///< of the best pairs the unmoved net holds, those judged on their loaded shape
+  int slid_pairs = 0;        ///< pairs whose whole net was slid into its loaded shape
+  int slid_held = 0;         ///< of those, the ones that hold
   double median_pair_ms = 0, pairs_per_second = 0;
   double stress_limit_pa = 0, working_stress_pa = 0;  ///< λ, and breaking stress / design factor
   double working_load_n = 0;                          ///< per rope
   double max_stress_ratio = 0;        ///< chosen plan's max stress / λ
   double max_knot_residual = 0;       ///< worst node imbalance at the plan, / weight
   bool chosen_form_found = false;     ///< the plan's statics is on the form-found net, not the unmoved one
+  bool chosen_slid = false;           ///< ... on the whole net slid into its loaded shape
   double stress_sum = 0;              ///< eq. (13), Pa·m
   double seconds = 0;
 };
@@ -69,6 +77,11 @@ struct PairStatics {
   int iterations = 0;
   bool form_found = false;     ///< the loaded shape was sought (the unmoved net could not hold, or refining)
   bool on_found_form = false;  ///< these figures are the form-found net's, not the unmoved one's
+  /// The figures are of the whole net slid into its loaded shape, the slings tied to a hook
+  /// that the weight pulls up; these are where the hook and the anchors are then.
+  bool slid = false;
+  Vec3 loaded_hook = Vec3::Zero();
+  std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
 };
 
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).

@@ -19,6 +19,9 @@ struct FormFindingOptions {
   double friction = 0.3;       // for the contact of a node that lands on the object
   double step = 0.05;          // largest move of a node per Newton step, unit frame
   int max_rounds = 24;         // of freeing and landing nodes
+  // Every node may move, sliding on the object without friction (the object pushes only along
+  // its normal); the nodes that end up pressing on it then take friction pyramids there.
+  bool sliding = false;
 };
 
 struct FormFindingStats {

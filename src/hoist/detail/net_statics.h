@@ -20,8 +20,9 @@
 namespace ropenet::detail {
 
 // When a pair's loaded shape is found: never, where the unmoved net cannot hold it, or always
-// (then its figures are the found shape's wherever that holds).
-enum class FormFind { kNever, kWhereUnheld, kAlways };
+// (then its figures are the found shape's wherever that holds); or, for a pair that neither
+// holds, only the shape the whole net slides into on a frictionless object.
+enum class FormFind { kNever, kWhereUnheld, kAlways, kSlide };
 
 // What the statics of every pair share: the knots' ropes and contacts, read once.
 class NetStatics {
@@ -92,6 +93,17 @@ class NetStatics {
     std::vector<std::vector<int>> pieces(net_.num_edges());
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
+    if (form_find == FormFind::kSlide) {
+      out.form_found = true;
+      std::optional<SlidForm> slid = solve_sliding(cn, positions, tents, lift, up, weight);
+      if (!slid) return out;
+      out.on_found_form = out.slid = true;
+      out.sling_tension = slid->sling_tension;
+      out.loaded_hook = slid->hook;
+      out.loaded_anchors = slid->anchors;
+      fill_tensions(slid->statics, pieces, out);
+      return out;
+    }
     CableSolution s = solve_cable_statics(cn);
     const bool seek = opt_.form_finding && (form_find == FormFind::kAlways ||
                                             (form_find == FormFind::kWhereUnheld && !s.feasible));
@@ -105,25 +117,39 @@ class NetStatics {
         out.on_found_form = true;
       }
     }
+    fill_tensions(s, pieces, out);
     out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
     out.max_residual = std::max(s.max_residual, hook_residual);
+    return out;
+  }
+
+ private:
+  // The pair's figures from a statics: balance, and per edge the tensions at its ends and the
+  // largest along it.
+  static void fill_tensions(const CableSolution& s, const std::vector<std::vector<int>>& pieces, PairStatics& out) {
+    out.feasible = s.feasible;
+    out.max_residual = s.max_residual;
     out.iterations = s.iterations;
-    for (int e = 0; e < net_.num_edges(); ++e) {
-      const std::vector<int>& p = pieces[e];
+    for (const std::vector<int>& p : pieces) {
       out.edge_tension.push_back({s.tension[p.front()], s.tension[p.back()]});
       double worst = 0;
       for (int m : p) worst = std::max(worst, s.tension[m]);
       out.edge_max_tension.push_back(worst);
     }
-    return out;
   }
 
- private:
   // Where the unmoved net cannot hold, the loaded net finds its shape (the tent a sling lifts off
   // the object) and the statics judges that; the ropes are unstretched at their length between
   // stops, or a hair under the chord where that is shorter (along a curved or flat stretch), so
   // the net starts just taut, not slack. Nothing if no shape was found.
   std::optional<CableSolution> solve_lifted(CableNetwork cn, std::vector<Vec3> positions) const {
+    if (!find_form(false, cn, positions)) return std::nullopt;
+    return solve_cable_statics(cn);
+  }
+
+  // Form-finds `cn` from `positions`, its members unstretched at their length between stops or
+  // a hair under their chord.
+  bool find_form(bool sliding, CableNetwork& cn, std::vector<Vec3>& positions) const {
     std::vector<double> rest;
     for (const CableMember& m : cn.members)
       rest.push_back(std::min(m.compliance, (1 - kPrestrain) * (positions[m.b] - positions[m.a]).norm()));
@@ -132,8 +158,8 @@ class NetStatics {
     fo.clearance = opt_.rope_radius;
     fo.friction = opt_.friction;
     fo.step = 0.5 * opt_.statics_spacing;
-    if (!find_lifted_form(dist_, fo, rest, cn, positions)) return std::nullopt;
-    return solve_cable_statics(cn);
+    fo.sliding = sliding;
+    return find_lifted_form(dist_, fo, rest, cn, positions);
   }
 
   // A knot stands for the rope within half a statics spacing of it (as a rope point does): it
@@ -480,6 +506,43 @@ class NetStatics {
       members.push_back(static_cast<int>(cn.members.size()));
       cn.members.push_back(m);
     }
+  }
+
+  // Where the net must slide to hold (a tent over a box's flat top pulls its rim along the
+  // faces), the whole net is form-found on a frictionless object with the slings as cables of
+  // their unloaded length to a hook that the weight pulls up: the slings' pulls then follow the
+  // net, which a fixed pull cannot (it would raise the tent past the hook).
+  struct SlidForm {
+    CableSolution statics;
+    std::array<double, 2> sling_tension{0, 0};
+    Vec3 hook = Vec3::Zero();
+    std::array<Vec3, 2> anchors;
+  };
+  std::optional<SlidForm> solve_sliding(CableNetwork cn, std::vector<Vec3> positions, const std::array<Tent, 2>& tents,
+                                        const Vec3& lift, const Vec3& up, double weight) const {
+    const int hook = static_cast<int>(cn.nodes.size());
+    CableNode hook_node;
+    hook_node.load = weight * up.normalized();
+    cn.nodes.push_back(hook_node);
+    positions.push_back(lift);
+    const size_t first_sling = cn.members.size();
+    for (const Tent& t : tents) {
+      cn.nodes[t.node].load = Vec3::Zero();
+      CableMember m;
+      m.a = t.node;
+      m.b = hook;
+      m.compliance = (lift - positions[t.node]).norm();
+      cn.members.push_back(m);
+    }
+    if (!find_form(true, cn, positions)) return std::nullopt;
+    SlidForm out;
+    out.statics = solve_cable_statics_of_form(cn);
+    std::vector<double>& t = out.statics.tension;
+    out.sling_tension = {t[first_sling], t[first_sling + 1]};
+    t.resize(first_sling);
+    out.hook = positions[hook];
+    for (int i = 0; i < 2; ++i) out.anchors[i] = positions[tents[i].node];
+    return out;
   }
 
   SurfaceDistance dist_;
