@@ -96,6 +96,12 @@ void plan_hoist_stage(RunResult& result, const RunOptions& options, Progress* pr
                    " solved, " + std::to_string(st.feasible_pairs) + " hold, " + std::to_string(st.safe_pairs) +
                    " under the limit; lift height " + std::to_string(st.lift_height).substr(0, 4) +
                    ", max stress " + std::to_string(st.max_stress_ratio).substr(0, 5) + " of the limit");
+  if (progress && st.slid_pairs > 0)
+    progress->note(std::to_string(st.slid_pairs) + " pairs slid on the object (no other statics held them), " +
+                   std::to_string(st.slid_held) + " hold" +
+                   (st.chosen_slid ? "; the plan's object hangs " + std::to_string(h.plan.tilt_deg).substr(0, 4) +
+                                         "° off level"
+                                   : ""));
   if (progress) {
     progress->fact("candidate_pairs", st.candidate_pairs);
     progress->fact("feasible_pairs", st.feasible_pairs);

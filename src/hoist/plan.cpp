@@ -123,7 +123,7 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
   for (double t : best.statics.edge_max_tension) plan.edge_stress_pa.push_back(t / area);
   plan.max_stress_pa = max_of(plan.edge_stress_pa);
   plan.valid = best.safe;
-  plan.loaded_shape = best.statics.slid;
+  plan.loaded_shape = best.statics.on_found_form;
   plan.loaded_hook = best.statics.loaded_hook;
   plan.loaded_anchors = best.statics.loaded_anchors;
   plan.material.name = m.name;
@@ -269,7 +269,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     st.stress_sum = stress_sum(best.statics, model, area, opt.meters_per_unit);
     st.chosen_form_found = best.statics.on_found_form;
     st.chosen_slid = best.statics.slid;
-    if (best.statics.slid) result.plan.tilt_deg = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
+    if (best.statics.on_found_form) result.plan.tilt_deg = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
   } else {
     result.plan.material.name = material->name;
     result.plan.material.diameter_m = opt.rope_diameter_m;

@@ -203,6 +203,13 @@ struct TightenedModel {
   }
 };
 
+// |Σ slings + weight| at the hook of a plan on a found form, along its loaded slings.
+double hook_imbalance(const HoistPlan& plan, const Vec3& up) {
+  Vec3 force = plan.mass_kg * kGravity * up.normalized();
+  for (int i = 0; i < 2; ++i) force += plan.sling_tension_n[i] * (plan.loaded_anchors[i] - plan.loaded_hook).normalized();
+  return force.norm();
+}
+
 TightenedModel tightened(const std::string& input) {
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
@@ -249,6 +256,9 @@ TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
   EXPECT_FALSE(plans[0].stats.chosen_form_found);
   EXPECT_GT(plans[1].stats.refined_pairs, 0);
   EXPECT_TRUE(plans[1].stats.chosen_form_found);
+  // The slings are tied to a hook that the weight pulls up: it balances along them as loaded.
+  EXPECT_TRUE(plans[1].plan.loaded_shape);
+  EXPECT_LE(hook_imbalance(plans[1].plan, model.run.intake.up), 1e-6 * 100 * kGravity);
   EXPECT_EQ(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);  // judged again, not added
 }
 
@@ -272,12 +282,7 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
   EXPECT_TRUE(slid.stats.chosen_slid);
   EXPECT_TRUE(slid.plan.loaded_shape);
   EXPECT_LE(slid.stats.max_knot_residual, 1e-6);
-  const double weight = 100 * kGravity;
-  const Vec3 up = model.run.intake.up.normalized();
-  Vec3 hook_force = weight * up;
-  for (int i = 0; i < 2; ++i)
-    hook_force += slid.plan.sling_tension_n[i] * (slid.plan.loaded_anchors[i] - slid.plan.loaded_hook).normalized();
-  EXPECT_LE(hook_force.norm(), 1e-6 * weight);
+  EXPECT_LE(hook_imbalance(slid.plan, model.run.intake.up), 1e-6 * 100 * kGravity);
   EXPECT_GT(slid.plan.tilt_deg, 0);
   EXPECT_LT(slid.plan.tilt_deg, 10);
 }

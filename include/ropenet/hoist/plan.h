@@ -77,9 +77,10 @@ struct PairStatics {
   int iterations = 0;
   bool form_found = false;     ///< the loaded shape was sought (the unmoved net could not hold, or refining)
   bool on_found_form = false;  ///< these figures are the form-found net's, not the unmoved one's
-  /// The figures are of the whole net slid into its loaded shape, the slings tied to a hook
-  /// that the weight pulls up; these are where the hook and the anchors are then.
-  bool slid = false;
+  bool slid = false;  ///< ... of the whole net slid into its loaded shape
+  /// On a found form (the slings tied to a hook that the weight pulls up), where the hook and the
+  /// anchors are then.
+
   Vec3 loaded_hook = Vec3::Zero();
   std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
 };

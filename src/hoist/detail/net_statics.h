@@ -93,14 +93,19 @@ class NetStatics {
     std::vector<std::vector<int>> pieces(net_.num_edges());
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
+    auto take_form = [&](const HungForm& form, bool slid) {
+      out.on_found_form = true;
+      out.slid = slid;
+      out.sling_tension = form.sling_tension;
+      out.loaded_hook = form.hook;
+      out.loaded_anchors = form.anchors;
+      hook_residual = 0;  // the hook is a node of the found form's statics
+    };
     if (form_find == FormFind::kSlide) {
       out.form_found = true;
-      std::optional<SlidForm> slid = solve_sliding(cn, positions, tents, lift, up, weight);
+      std::optional<HungForm> slid = solve_hung(cn, positions, tents, lift, up, weight, true);
       if (!slid) return out;
-      out.on_found_form = out.slid = true;
-      out.sling_tension = slid->sling_tension;
-      out.loaded_hook = slid->hook;
-      out.loaded_anchors = slid->anchors;
+      take_form(*slid, true);
       fill_tensions(slid->statics, pieces, out);
       return out;
     }
@@ -109,12 +114,12 @@ class NetStatics {
                                             (form_find == FormFind::kWhereUnheld && !s.feasible));
     if (seek) {
       out.form_found = true;
-      std::optional<CableSolution> lifted = solve_lifted(cn, positions);
+      std::optional<HungForm> lifted = solve_hung(cn, positions, tents, lift, up, weight, false);
       // An unheld pair takes the found shape if it comes closer to balance; a held one only if
       // that holds too.
-      if (lifted && (lifted->feasible || (!s.feasible && lifted->max_residual < s.max_residual))) {
-        s = std::move(*lifted);
-        out.on_found_form = true;
+      if (lifted && (lifted->statics.feasible || (!s.feasible && lifted->statics.max_residual < s.max_residual))) {
+        s = std::move(lifted->statics);
+        take_form(*lifted, false);
       }
     }
     fill_tensions(s, pieces, out);
@@ -136,30 +141,6 @@ class NetStatics {
       for (int m : p) worst = std::max(worst, s.tension[m]);
       out.edge_max_tension.push_back(worst);
     }
-  }
-
-  // Where the unmoved net cannot hold, the loaded net finds its shape (the tent a sling lifts off
-  // the object) and the statics judges that; the ropes are unstretched at their length between
-  // stops, or a hair under the chord where that is shorter (along a curved or flat stretch), so
-  // the net starts just taut, not slack. Nothing if no shape was found.
-  std::optional<CableSolution> solve_lifted(CableNetwork cn, std::vector<Vec3> positions) const {
-    if (!find_form(false, cn, positions)) return std::nullopt;
-    return solve_cable_statics(cn);
-  }
-
-  // Form-finds `cn` from `positions`, its members unstretched at their length between stops or
-  // a hair under their chord.
-  bool find_form(bool sliding, CableNetwork& cn, std::vector<Vec3>& positions) const {
-    std::vector<double> rest;
-    for (const CableMember& m : cn.members)
-      rest.push_back(std::min(m.compliance, (1 - kPrestrain) * (positions[m.b] - positions[m.a]).norm()));
-    FormFindingOptions fo;
-    fo.axial_stiffness = axial_stiffness_;
-    fo.clearance = opt_.rope_radius;
-    fo.friction = opt_.friction;
-    fo.step = 0.5 * opt_.statics_spacing;
-    fo.sliding = sliding;
-    return find_lifted_form(dist_, fo, rest, cn, positions);
   }
 
   // A knot stands for the rope within half a statics spacing of it (as a rope point does): it
@@ -508,18 +489,22 @@ class NetStatics {
     }
   }
 
-  // Where the net must slide to hold (a tent over a box's flat top pulls its rim along the
-  // faces), the whole net is form-found on a frictionless object with the slings as cables of
-  // their unloaded length to a hook that the weight pulls up: the slings' pulls then follow the
-  // net, which a fixed pull cannot (it would raise the tent past the hook).
-  struct SlidForm {
+  // Where the unmoved net cannot hold, the loaded net finds its shape (the tent a sling lifts off
+  // the object) and the statics judges that; the ropes are unstretched at their length between
+  // stops, or a hair under the chord where that is shorter (along a curved or flat stretch), so
+  // the net starts just taut, not slack. The slings are cables of their unloaded length to a
+  // hook node that the weight pulls up, so their pulls follow the net's shape (a fixed pull
+  // cannot, and raised a sliding net's tent past the hook). `sliding`: the whole net slides on
+  // a frictionless object (a tent over a box's flat top pulls its rims along the faces, which
+  // no friction holds where they lay). Nothing if no shape was found.
+  struct HungForm {
     CableSolution statics;
     std::array<double, 2> sling_tension{0, 0};
     Vec3 hook = Vec3::Zero();
     std::array<Vec3, 2> anchors;
   };
-  std::optional<SlidForm> solve_sliding(CableNetwork cn, std::vector<Vec3> positions, const std::array<Tent, 2>& tents,
-                                        const Vec3& lift, const Vec3& up, double weight) const {
+  std::optional<HungForm> solve_hung(CableNetwork cn, std::vector<Vec3> positions, const std::array<Tent, 2>& tents,
+                                     const Vec3& lift, const Vec3& up, double weight, bool sliding) const {
     const int hook = static_cast<int>(cn.nodes.size());
     CableNode hook_node;
     hook_node.load = weight * up.normalized();
@@ -534,8 +519,8 @@ class NetStatics {
       m.compliance = (lift - positions[t.node]).norm();
       cn.members.push_back(m);
     }
-    if (!find_form(true, cn, positions)) return std::nullopt;
-    SlidForm out;
+    if (!find_form(sliding, cn, positions)) return std::nullopt;
+    HungForm out;
     out.statics = solve_cable_statics_of_form(cn);
     std::vector<double>& t = out.statics.tension;
     out.sling_tension = {t[first_sling], t[first_sling + 1]};
@@ -543,6 +528,21 @@ class NetStatics {
     out.hook = positions[hook];
     for (int i = 0; i < 2; ++i) out.anchors[i] = positions[tents[i].node];
     return out;
+  }
+
+  // Form-finds `cn` from `positions`, its members unstretched at their length between stops or
+  // a hair under their chord.
+  bool find_form(bool sliding, CableNetwork& cn, std::vector<Vec3>& positions) const {
+    std::vector<double> rest;
+    for (const CableMember& m : cn.members)
+      rest.push_back(std::min(m.compliance, (1 - kPrestrain) * (positions[m.b] - positions[m.a]).norm()));
+    FormFindingOptions fo;
+    fo.axial_stiffness = axial_stiffness_;
+    fo.clearance = opt_.rope_radius;
+    fo.friction = opt_.friction;
+    fo.step = 0.5 * opt_.statics_spacing;
+    fo.sliding = sliding;
+    return find_lifted_form(dist_, fo, rest, cn, positions);
   }
 
   SurfaceDistance dist_;
