@@ -151,53 +151,6 @@ void gradient_and_hessian(const Problem& p, const std::vector<Vec3>& x, Eigen::V
   h.setFromTriplets(entries.begin(), entries.end());
 }
 
-double largest_per_node(const Eigen::VectorXd& v) {
-  double worst = 0;
-  for (int r = 0; r + 2 < v.size(); r += 3) worst = std::max(worst, v.segment<3>(r).norm());
-  return worst;
-}
-
-// Damped Newton on Π over the moving nodes; true once every one balances within `tolerance`
-// (or stalls within kStalled of it).
-bool balance_moving_nodes(const Problem& p, double tolerance, double max_step, std::vector<Vec3>& x, int& steps) {
-  if (p.rows == 0) return true;
-  Eigen::SimplicialLDLT<SpMat> ldlt;
-  Eigen::VectorXd g;
-  SpMat h;
-  // Levenberg–Marquardt: where the net is floppy (slack ropes) Newton's step is long and the
-  // line search cuts it down; damping that grows then, and shrinks after full steps, keeps such
-  // steps short and the rest quadratic.
-  const double least_damping = 1e-12 * p.contact_stiffness;
-  double damping = least_damping;
-  for (int it = 0; it < kNewtonSteps; ++it) {
-    gradient_and_hessian(p, x, g, h);
-    const double worst = largest_per_node(g);
-    if (worst <= tolerance) return true;
-    ++steps;
-    for (int k = 0; k < p.rows; ++k) h.coeffRef(k, k) += damping;
-    ldlt.compute(h);
-    if (ldlt.info() != Eigen::Success) return false;
-    Eigen::VectorXd dx = ldlt.solve(-g);
-    const double longest = largest_per_node(dx);
-    if (longest < kLeastMove) return worst <= kStalled * tolerance;  // damped to a standstill
-    if (longest > max_step) dx *= max_step / longest;
-    const double e0 = energy(p, x), slope = g.dot(dx);
-    if (slope >= 0) return worst <= kStalled * tolerance;
-    std::vector<Vec3> trial = x;
-    double step = 1;
-    for (; step > 1e-10; step *= 0.5) {
-      for (size_t i = 0; i < x.size(); ++i)
-        if (p.row[i] >= 0) trial[i] = x[i] + step * dx.segment<3>(p.row[i]);
-      if (energy(p, trial) <= e0 + 1e-4 * step * slope) break;
-    }
-    if (step <= 1e-10) return worst <= kStalled * tolerance;
-    x = std::move(trial);
-    damping = step < 1 ? std::min(damping * 10, p.contact_stiffness) : std::max(least_damping, damping / 4);
-  }
-  gradient_and_hessian(p, x, g, h);
-  return largest_per_node(g) <= kStalled * tolerance;
-}
-
 // Each member pulls along its chord at the found positions.
 void align_members(CableNetwork& net, const std::vector<Vec3>& positions) {
   for (CableMember& m : net.members) {
@@ -278,14 +231,19 @@ double largest_reduced(const Sliding& s, const Eigen::VectorXd& v) {
   return worst;
 }
 
-// Damped Newton in the reduced unknowns; true once every node balances along the surface (on
-// it) or wholly (off it) within `tolerance`.
-bool slide_to_balance(const Problem& p, Sliding& s, double tolerance, double max_step, std::vector<Vec3>& x, int& steps,
-                      int budget) {
+// Damped Newton on Π over the moving nodes, in the reduced unknowns (3 for a node off the
+// object, 2 for one held on it); true once every node balances along the surface (on it) or
+// wholly (off it) within `tolerance`, or stalls within kStalled of it — also after `budget`
+// steps if `stall_at_budget_holds`.
+bool damped_newton(const Problem& p, Sliding& s, double tolerance, double max_step, std::vector<Vec3>& x, int& steps,
+                   int budget, bool stall_at_budget_holds) {
   const int last = steps + budget;
   Eigen::SimplicialLDLT<SpMat> ldlt;
   Eigen::VectorXd g;
   SpMat h;
+  // Levenberg–Marquardt: where the net is floppy (slack ropes) Newton's step is long and the
+  // line search cuts it down; damping that grows then, and shrinks after full steps, keeps such
+  // steps short and the rest quadratic.
   const double least_damping = 1e-12 * p.contact_stiffness;
   double damping = least_damping;
   while (steps < last) {
@@ -322,7 +280,22 @@ bool slide_to_balance(const Problem& p, Sliding& s, double tolerance, double max
     s.normal = std::move(normals);
     damping = step < 1 ? std::min(damping * 10, p.contact_stiffness) : std::max(least_damping, damping / 4);
   }
-  return false;
+  if (!stall_at_budget_holds) return false;
+  number_sliding_unknowns(p, s);
+  gradient_and_hessian(p, x, g, h);
+  return largest_reduced(s, sliding_basis(p, s).transpose() * g) <= kStalled * tolerance;
+}
+
+Sliding nothing_held(size_t n) {
+  return {std::vector<char>(n, 0), std::vector<Vec3>(n, Vec3::Zero()), std::vector<Eigen::Matrix<double, 3, 2>>(n),
+          std::vector<int>(n, -1), 0};
+}
+
+// Damped Newton on Π over the moving nodes, all of them free in 3D.
+bool balance_moving_nodes(const Problem& p, double tolerance, double max_step, std::vector<Vec3>& x, int& steps) {
+  if (p.rows == 0) return true;
+  Sliding free = nothing_held(x.size());
+  return damped_newton(p, free, tolerance, max_step, x, steps, kNewtonSteps, true);
 }
 
 // Every node free to slide, the object frictionless: the least energy is a balance that any
@@ -331,8 +304,7 @@ bool slide(Problem& p, const FormFindingOptions& opt, double tolerance, const st
            CableNetwork& net, std::vector<Vec3>& positions, FormFindingStats& st) {
   const size_t n = net.nodes.size();
   number_unknowns(p);
-  Sliding s{std::vector<char>(n, 0), std::vector<Vec3>(n, Vec3::Zero()), std::vector<Eigen::Matrix<double, 3, 2>>(n),
-            std::vector<int>(n, -1), 0};
+  Sliding s = nothing_held(n);
   p.held_on = &s.on;
   for (size_t i = 0; i < n; ++i) {
     s.on[i] = p.row[i] >= 0 && !net.nodes[i].reactions.empty();
@@ -345,7 +317,7 @@ bool slide(Problem& p, const FormFindingOptions& opt, double tolerance, const st
   };
   bool balanced = false;
   for (st.rounds = 0; st.rounds < opt.max_rounds; ++st.rounds) {
-    balanced = slide_to_balance(p, s, tolerance, opt.step, positions, st.newton_steps, kSlideSteps - st.newton_steps);
+    balanced = damped_newton(p, s, tolerance, opt.step, positions, st.newton_steps, kSlideSteps - st.newton_steps, false);
     if (!balanced) break;
     bool changed = false;
     for (size_t i = 0; i < n; ++i) {
