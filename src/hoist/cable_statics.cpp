@@ -11,6 +11,7 @@
 #include "ropenet/hoist/cable_statics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace ropenet {
@@ -23,6 +24,47 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
   t1.normalize();
   const Vec3 t2 = n.cross(t1);
   return {n + mu * t1, n - mu * t1, n + mu * t2, n - mu * t2};
+}
+
+std::vector<Vec3> extreme_rays(const std::vector<Vec3>& rays) {
+  if (rays.size() <= 3) return rays;
+  Vec3 axis = Vec3::Zero();
+  for (const Vec3& r : rays) axis += r.normalized();
+  if (axis.norm() < 1e-9) return rays;
+  axis.normalize();
+  // Within ~87° of the mean: the cone is pointed and its central projection is bounded.
+  constexpr double kPointed = 0.05;
+  for (const Vec3& r : rays)
+    if (r.normalized().dot(axis) < kPointed) return rays;
+  const Vec3 e1 = (std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(axis).normalized();
+  const Vec3 e2 = axis.cross(e1);
+  // Each ray where it meets the plane one unit along the axis: the cone's extreme rays are the
+  // corners of these points' convex hull (Andrew's monotone chain; points on a hull side are
+  // combinations of its corners and dropped).
+  std::vector<std::array<double, 2>> at;
+  for (const Vec3& r : rays) at.push_back({r.dot(e1) / r.dot(axis), r.dot(e2) / r.dot(axis)});
+  std::vector<int> order(rays.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return at[a] < at[b]; });
+  auto turn = [&](int o, int a, int b) {
+    return (at[a][0] - at[o][0]) * (at[b][1] - at[o][1]) - (at[a][1] - at[o][1]) * (at[b][0] - at[o][0]);
+  };
+  constexpr double kCollinear = 1e-12;
+  std::vector<int> hull;
+  for (int pass = 0; pass < 2; ++pass) {  // lower hull left to right, then upper right to left
+    const size_t start = hull.size();
+    for (size_t k = 0; k < order.size(); ++k) {
+      const int i = pass == 0 ? order[k] : order[order.size() - 1 - k];
+      while (hull.size() >= start + 2 && turn(hull[hull.size() - 2], hull.back(), i) <= kCollinear) hull.pop_back();
+      hull.push_back(i);
+    }
+    hull.pop_back();  // the last point starts the other chain
+  }
+  std::sort(hull.begin(), hull.end());
+  hull.erase(std::unique(hull.begin(), hull.end()), hull.end());
+  std::vector<Vec3> out;
+  for (int i : hull) out.push_back(rays[i]);
+  return out;
 }
 
 namespace {
@@ -83,8 +125,15 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
   const std::vector<int> row = node_rows(net, rows);
   const int members = static_cast<int>(net.members.size());
   int columns = members;
+  // A rope point's stretch bears on several faces, each with its friction pyramid: most of
+  // their generators lie inside the cone of the others. Only the cone's edges are columns
+  // (the same balances, about half the unknowns).
+  std::vector<std::vector<Vec3>> reactions(net.nodes.size());
   for (size_t i = 0; i < net.nodes.size(); ++i)
-    if (!net.nodes[i].fixed) columns += static_cast<int>(net.nodes[i].reactions.size());
+    if (!net.nodes[i].fixed) {
+      reactions[i] = extreme_rays(net.nodes[i].reactions);
+      columns += static_cast<int>(reactions[i].size());
+    }
 
   // Loads are scaled to order one so the solver's tolerances mean the same on every object.
   double scale = 0;
@@ -108,7 +157,7 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
   int column = members;
   for (size_t i = 0; i < net.nodes.size(); ++i) {
     if (net.nodes[i].fixed) continue;
-    for (const Vec3& g : net.nodes[i].reactions) {
+    for (const Vec3& g : reactions[i]) {
       qp.q[column] = kContactRegularisation;
       add_column_block(entries, row[i], column++, g);
     }

@@ -12,6 +12,7 @@
 #include "ropenet/hoist/candidates.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/hoist/plan.h"
+#include "ropenet/hoist/qp.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
@@ -92,6 +93,46 @@ TEST(CableStatics, AHalfTurnHoldsATensionRatioOfAtMostEToTheMuPi) {
     EXPECT_LE(ratio, std::exp(mu * M_PI) * 1.01);
     EXPECT_GE(ratio, std::exp(mu * M_PI) * 0.95);
   }
+}
+
+// Whether g is a non-negative combination of `rays` (a feasible QP).
+bool in_cone(const Vec3& g, const std::vector<Vec3>& rays) {
+  SparseQp qp;
+  const int n = static_cast<int>(rays.size());
+  qp.q = Eigen::VectorXd::Constant(n, 1e-6);
+  qp.c = Eigen::VectorXd::Zero(n);
+  qp.b = g;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < 3; ++k) entries.emplace_back(k, j, rays[j][k]);
+  qp.A.resize(3, n);
+  qp.A.setFromTriplets(entries.begin(), entries.end());
+  return solve_qp(qp, QpOptions{}).status == QpStatus::kOptimal;
+}
+
+// A rope stretch bending over 0.6 rad bears on five faces: of their 20 pyramid generators only
+// the edges of the cone they span are kept — every dropped one is inside it, no kept one is
+// inside the others' cone. Opposite faces (a rope over a plate) span no pointed cone: all kept.
+TEST(CableStatics, OnlyTheEdgesOfAContactConeAreKept) {
+  std::vector<Vec3> rays;
+  for (int i = 0; i < 5; ++i) {
+    const double t = 0.15 * i;
+    const std::vector<Vec3> p = friction_pyramid(Vec3(std::sin(t), 0, std::cos(t)), 0.3, Vec3(std::cos(t), 0, -std::sin(t)));
+    rays.insert(rays.end(), p.begin(), p.end());
+  }
+  const std::vector<Vec3> kept = extreme_rays(rays);
+  EXPECT_LT(kept.size(), rays.size());
+  EXPECT_GE(kept.size(), 4u);
+  for (const Vec3& g : rays) EXPECT_TRUE(in_cone(g, kept));
+  for (size_t i = 0; i < kept.size(); ++i) {
+    std::vector<Vec3> others = kept;
+    others.erase(others.begin() + i);
+    EXPECT_FALSE(in_cone(kept[i], others)) << i;
+  }
+  std::vector<Vec3> plate = friction_pyramid(Vec3::UnitZ(), 0.3, Vec3::UnitX());
+  const std::vector<Vec3> below = friction_pyramid(-Vec3::UnitZ(), 0.3, Vec3::UnitX());
+  plate.insert(plate.end(), below.begin(), below.end());
+  EXPECT_EQ(extreme_rays(plate).size(), plate.size());
 }
 
 // A sphere of radius 0.5 revolved about z (the built-in shapes' own construction), mirror-

@@ -51,6 +51,11 @@ struct CableSolution {
 /// friction along a rope is exact); just n when μ = 0.
 std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& along);
 
+/// The extreme rays of the cone that `rays` span (every other one is a non-negative combination
+/// of them), in their order; all of them where that cone is not pointed (a node squeezed from
+/// opposite sides).
+std::vector<Vec3> extreme_rays(const std::vector<Vec3>& rays);
+
 /// Solves the statics. `tolerance` is relative to the largest load.
 CableSolution solve_cable_statics(const CableNetwork& network, double tolerance = 1e-9);
 

@@ -129,14 +129,30 @@ struct Phase {
   int size() const { return n() + 2 * m(); }
 };
 
-VectorXd apply(const Phase& p, const VectorXd& v) {  // A x + s⁺ − s⁻
-  return *p.A * v.head(p.n()) + v.segment(p.n(), p.m()) - v.tail(p.m());
+// The products with [A I −I] write into `out`, sized once: a run's iterations allocate
+// nothing (fresh vectors of this size cost page faults and a tenth of the solve).
+void apply(const Phase& p, const VectorXd& v, VectorXd& out) {  // A x + s⁺ − s⁻
+  out.noalias() = *p.A * v.head(p.n());
+  out = out + v.segment(p.n(), p.m()) - v.tail(p.m());
 }
 
-VectorXd apply_transpose(const Phase& p, const VectorXd& y) {  // (Aᵀy, y, −y)
-  VectorXd r(p.size());
-  r << p.A->transpose() * y, y, -y;
-  return r;
+VectorXd apply(const Phase& p, const VectorXd& v) {
+  VectorXd out(p.m());
+  apply(p, v, out);
+  return out;
+}
+
+void apply_transpose(const Phase& p, const VectorXd& y, VectorXd& out) {  // (Aᵀy, y, −y)
+  out.resize(p.size());
+  out.head(p.n()).noalias() = p.A->transpose() * y;
+  out.segment(p.n(), p.m()) = y;
+  out.tail(p.m()) = -y;
+}
+
+VectorXd apply_transpose(const Phase& p, const VectorXd& y) {
+  VectorXd out(p.size());
+  apply_transpose(p, y, out);
+  return out;
 }
 
 /// The QP with slacks at cost ρ.
@@ -220,11 +236,16 @@ class NormalMatrix {
     return false;
   }
 
-  VectorXd solve(const VectorXd& r) {
+  void solve(const VectorXd& r, VectorXd& out) {
     for (int i = 0; i < m_; ++i) permuted_[new_index_[i]] = r[i];
-    permuted_ = ldlt_.solve(permuted_);
+    solved_ = ldlt_.solve(permuted_);
+    out.resize(m_);
+    for (int i = 0; i < m_; ++i) out[i] = solved_[new_index_[i]];
+  }
+
+  VectorXd solve(const VectorXd& r) {
     VectorXd out(m_);
-    for (int i = 0; i < m_; ++i) out[i] = permuted_[new_index_[i]];
+    solve(r, out);
     return out;
   }
 
@@ -252,7 +273,7 @@ class NormalMatrix {
   int n_, m_;
   Eigen::VectorXi new_index_;  // row i of the unpermuted matrix is row new_index_[i] of M_
   SpMat M_;                    // upper triangle, permuted
-  VectorXd permuted_;
+  VectorXd permuted_, solved_;
   std::vector<int> diagonal_slot_, column_start_, slots_;
   std::vector<double> products_;
   Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
@@ -278,35 +299,48 @@ struct Residuals {
   VectorXd aty;           // Aᵀy (over v), which the optimality error measures the dual by
 };
 
-Residuals residuals(const Phase& p, const Iterate& it) {
-  Residuals r;
-  r.primal = apply(p, it.v) - *p.b;
-  r.aty = apply_transpose(p, it.y);
+void residuals(const Phase& p, const Iterate& it, Residuals& r) {
+  apply(p, it.v, r.primal);
+  r.primal -= *p.b;
+  apply_transpose(p, it.y, r.aty);
   r.dual = p.q.cwiseProduct(it.v) + p.c - r.aty - it.z;
-  return r;
 }
 
 struct Direction {
   VectorXd v, y, z;
 };
 
+/// What a direction's computation needs besides its inputs, kept across iterations.
+struct Scratch {
+  VectorXd w, theta_w, rows, aty;
+};
+
 /// Newton direction for the complementarity target V Z e + ΔV Z e + V ΔZ e = V Z e + rc
 /// (Nocedal & Wright eq. 16.58, Q diagonal): Δv = Θ(AᵀΔy + V⁻¹rc − rd), Δz = V⁻¹(rc − ZΔv).
-Direction direction(const Phase& p, NormalMatrix& normal, const Iterate& it,
-                    const Residuals& r, const VectorXd& theta, const VectorXd& rc) {
-  const VectorXd w = rc.cwiseQuotient(it.v) - r.dual;
-  Direction d;
-  d.y = normal.solve(-r.primal - apply(p, theta.cwiseProduct(w)));
-  d.v = theta.cwiseProduct(apply_transpose(p, d.y) + w);
+void direction(const Phase& p, NormalMatrix& normal, const Iterate& it, const Residuals& r,
+               const VectorXd& theta, const VectorXd& rc, Scratch& k, Direction& d) {
+  k.w = rc.cwiseQuotient(it.v) - r.dual;
+  k.theta_w = theta.cwiseProduct(k.w);
+  apply(p, k.theta_w, k.rows);
+  k.rows = -r.primal - k.rows;
+  normal.solve(k.rows, d.y);
+  apply_transpose(p, d.y, k.aty);
+  d.v = theta.cwiseProduct(k.aty + k.w);
   d.z = (rc - it.z.cwiseProduct(d.v)).cwiseQuotient(it.v);
-  return d;
+}
+
+/// Longest α ≤ 1 with v + αΔv ≥ 0 (one vector of the pair). It divides only where the step
+/// so far would cross zero (rarely: a division per entry was a tenth of the solve).
+double longest_step(const VectorXd& v, const VectorXd& dv) {
+  double alpha = 1.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (v[i] + alpha * dv[i] < 0) alpha = std::min(alpha, -v[i] / dv[i]);
+  return alpha;
 }
 
 /// Longest α ≤ 1 with v + αΔv ≥ 0 and z + αΔz ≥ 0.
 double longest_step(const Iterate& it, const Direction& d) {
-  const double primal = (d.v.array() < 0).select(-it.v.array() / d.v.array(), 1.0).minCoeff();
-  const double dual = (d.z.array() < 0).select(-it.z.array() / d.z.array(), 1.0).minCoeff();
-  return std::min(primal, dual);
+  return std::min(longest_step(it.v, d.v), longest_step(it.z, d.z));
 }
 
 /// Mehrotra's starting point (1992, §7), with Θ = I: least-norm v, least-squares y, then shifted
@@ -368,8 +402,12 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     out.iterations = k;
     return out;
   };
+  Residuals r;
+  Scratch scratch;
+  Direction affine, d;
+  VectorXd theta, rc;
   for (;; ++k) {
-    const Residuals r = residuals(p, it);
+    residuals(p, it, r);
     const double error = optimality_error(p, it, r);
     if (error < 0.5 * out.error) best_at = k;  // progress
     if (error < out.error) out.error = error, out.at = it;
@@ -384,20 +422,20 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     if ((endgame && k - best_at > kPatience) || error > kBlowUp * out.error)
       return stop(PhaseEnd::kStalled);
 
-    const VectorXd theta = (p.q + it.z.cwiseQuotient(it.v)).cwiseInverse();
+    theta = (p.q + it.z.cwiseQuotient(it.v)).cwiseInverse();
     if (!normal.factorize(theta)) return stop(PhaseEnd::kStalled);
     const double mu = it.v.dot(it.z) / size;
 
     // Predictor: the affine-scaling direction, aiming at vᵢzᵢ = 0.
-    const Direction affine = direction(p, normal, it, r, theta, -it.v.cwiseProduct(it.z));
+    rc = -it.v.cwiseProduct(it.z);
+    direction(p, normal, it, r, theta, rc, scratch, affine);
     const double a = longest_step(it, affine);
     const double mu_affine = (it.v + a * affine.v).dot(it.z + a * affine.z) / size;
     const double sigma = std::min(1.0, std::pow(mu_affine / mu, 3));
 
     // Corrector: centring σμ plus the second-order term ΔVᵃΔZᵃe.
-    const VectorXd rc =
-        (-it.v.cwiseProduct(it.z) - affine.v.cwiseProduct(affine.z)).array() + sigma * mu;
-    const Direction d = direction(p, normal, it, r, theta, rc);
+    rc = (-it.v.cwiseProduct(it.z) - affine.v.cwiseProduct(affine.z)).array() + sigma * mu;
+    direction(p, normal, it, r, theta, rc, scratch, d);
     const double alpha = std::min(1.0, kStepToBoundary * longest_step(it, d));
     it.v += alpha * d.v;
     it.y += alpha * d.y;
