@@ -67,36 +67,55 @@ std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budge
   return out;
 }
 
-// Which of `count` pairs may have their loaded shape found, if the unmoved net cannot hold
-// them: all, or an even thinning past the budget — a form costs 5–30 ms.
-std::vector<FormFind> pairs_to_form_find(size_t count, int budget) {
-  std::vector<FormFind> out(count, FormFind::kNever);
-  for (size_t i : evenly_spread(count, budget)) out[i] = FormFind::kWhereUnheld;
-  return out;
-}
-
-// The statics of every pair, on `threads` threads (0: all cores); each pair's time is appended
-// to `ms` in list order.
-std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs,
-                                     const std::vector<FormFind>& form_find, const Vec3& lift, const Vec3& up, double weight,
-                                     int threads, std::vector<double>& ms) {
+// The statics of every pair on the net `form_find` names, on `threads` threads (0: all cores);
+// `ms[i]` is pair i's time.
+std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, FormFind form_find,
+                                     const Vec3& lift, const Vec3& up, double weight, int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
-  std::vector<double> took(pairs.size(), 0.0);
+  ms.assign(pairs.size(), 0.0);
   const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
                                           static_cast<int>(pairs.size())));
   auto work = [&](int t) {
     for (size_t i = t; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight, form_find[i]);
-      took[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      out[i] = model.solve(*pairs[i], lift, up, weight, form_find);
+      ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < n; ++t) pool.emplace_back(work, t);
   work(0);
   for (std::thread& th : pool) th.join();
-  ms.insert(ms.end(), took.begin(), took.end());
   return out;
+}
+
+// An unheld pair takes its lifted (loaded) shape's figures if that comes closer to balance.
+void take_if_closer(PairStatics& unmoved, PairStatics&& lifted) {
+  if (lifted.on_found_form && (lifted.feasible || lifted.max_residual < unmoved.max_residual)) unmoved = std::move(lifted);
+}
+
+// The unheld pairs closest to balance (by the unmoved net's residual) are lifted, at most
+// `budget`: their loaded shape is found and taken where it comes closer to balance. A form costs
+// 5–300 ms and seldom holds: with every unheld pair of the 13 bench rows lifted (1844 forms), 7
+// held, all within the 29 closest to balance at their height (docs/design-notes.md). Each
+// form's time is added to its pair's (`ms`). Returns how many were lifted.
+int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
+                 double weight, int budget, int threads, std::vector<PairStatics>& solved, std::vector<double>& ms) {
+  std::vector<size_t> unheld;
+  for (size_t i = 0; i < pairs.size(); ++i)
+    if (!solved[i].feasible) unheld.push_back(i);
+  std::stable_sort(unheld.begin(), unheld.end(),
+                   [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
+  if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
+  std::vector<const AnchorPair*> leaders;
+  for (size_t i : unheld) leaders.push_back(pairs[i]);
+  std::vector<double> took;
+  std::vector<PairStatics> lifted = solve_pairs(model, leaders, FormFind::kLifted, lift, up, weight, threads, took);
+  for (size_t k = 0; k < unheld.size(); ++k) {
+    take_if_closer(solved[unheld[k]], std::move(lifted[k]));
+    ms[unheld[k]] += took[k];
+  }
+  return static_cast<int>(unheld.size());
 }
 
 struct Best {
@@ -153,11 +172,10 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
   std::vector<const AnchorPair*> leaders;
   for (const Held& h : held) leaders.push_back(pairs[h.index]);
   std::vector<double> unused_ms;
-  const std::vector<PairStatics> found = solve_pairs(model, leaders, std::vector<FormFind>(leaders.size(), FormFind::kAlways),
-                                                     lift, up, weight, opt.threads, unused_ms);
+  const std::vector<PairStatics> found = solve_pairs(model, leaders, FormFind::kLifted, lift, up, weight, opt.threads, unused_ms);
   int refined = 0;
   for (size_t k = 0; k < held.size(); ++k)
-    if (found[k].on_found_form) {
+    if (found[k].on_found_form && found[k].feasible) {
       solved[held[k].index] = found[k];
       ++refined;
     }
@@ -179,7 +197,7 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
   for (size_t i : unheld) leaders.push_back(pairs[i]);
   std::vector<double> unused_ms;
   const std::vector<PairStatics> slid =
-      solve_pairs(model, leaders, std::vector<FormFind>(leaders.size(), FormFind::kSlide), lift, up, weight, threads, unused_ms);
+      solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
   for (size_t k = 0; k < unheld.size(); ++k)
     if (slid[k].feasible) {
       solved[unheld[k]] = slid[k];
@@ -193,7 +211,9 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options) {
   const NetStatics model(surface, net, options);
-  return model.solve(pair, lift_point, up, weight_n);
+  PairStatics s = model.solve(pair, lift_point, up, weight_n);
+  if (!s.feasible && options.form_finding) take_if_closer(s, model.solve(pair, lift_point, up, weight_n, FormFind::kLifted));
+  return s;
 }
 
 HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3& cog, const Vec3& up_in,
@@ -230,11 +250,13 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     Best here;
     const std::vector<const AnchorPair*> pairs = pairs_to_solve(set, opt.max_pairs_solved - st.solved_pairs);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<FormFind> form_find =
-        pairs_to_form_find(pairs.size(), opt.form_finding ? opt.max_pairs_form_found - st.form_found_pairs : 0);
-    std::vector<PairStatics> solved = solve_pairs(model, pairs, form_find, lift, up, weight, opt.threads, pair_ms);
+    std::vector<double> ms;
+    std::vector<PairStatics> solved = solve_pairs(model, pairs, FormFind::kNever, lift, up, weight, opt.threads, ms);
+    if (opt.form_finding)
+      st.form_found_pairs +=
+          lift_leaders(model, pairs, lift, up, weight, opt.max_pairs_form_found - st.form_found_pairs, opt.threads, solved, ms);
     solving_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const PairStatics& s : solved) st.form_found_pairs += s.form_found;
+    pair_ms.insert(pair_ms.end(), ms.begin(), ms.end());
     if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
     const bool any_safe = std::any_of(solved.begin(), solved.end(), [&](const PairStatics& s) {
       return s.feasible && rank_of(s, model, area, *material, opt).safe;

@@ -25,7 +25,7 @@ struct HoistOptions {
   double friction = 0.3;          ///< μ between the rope (knots, anchors, edges) and the object
   double statics_spacing = 0.1;   ///< unit frame: rope points of the statics along each edge
   bool form_finding = true;       ///< find the loaded shape where the unmoved net cannot hold
-  int max_pairs_form_found = 100; ///< of the solved pairs, at most this many (an even thinning)
+  int max_pairs_form_found = 32;  ///< unheld pairs lifted at most, the closest to balance first
   /// The best pairs the unmoved net holds are form-found too, and judged on their loaded shape
   /// where it holds: at most this many per lift height.
   int refined_pairs = 10;

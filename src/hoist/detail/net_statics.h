@@ -19,10 +19,10 @@
 
 namespace ropenet::detail {
 
-// When a pair's loaded shape is found: never, where the unmoved net cannot hold it, or always
-// (then its figures are the found shape's wherever that holds); or, for a pair that neither
-// holds, only the shape the whole net slides into on a frictionless object.
-enum class FormFind { kNever, kWhereUnheld, kAlways, kSlide };
+// Which net a pair's statics is solved on: the unmoved (tightened) one, its loaded shape with
+// the slings' tents lifted off the object, or the shape the whole net slides into on a
+// frictionless object. The caller chooses between them (src/hoist/plan.cpp).
+enum class FormFind { kNever, kLifted, kSlide };
 
 // What the statics of every pair share: the knots' ropes and contacts, read once.
 class NetStatics {
@@ -62,7 +62,7 @@ class NetStatics {
   }
 
   PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
-                    FormFind form_find = FormFind::kWhereUnheld) const {
+                    FormFind form_find = FormFind::kNever) const {
     PairStatics out;
     std::array<Vec3, 2> sling;
     for (int i = 0; i < 2; ++i) sling[i] = (lift - pair.anchors[i].position).normalized();
@@ -93,38 +93,24 @@ class NetStatics {
     std::vector<std::vector<int>> pieces(net_.num_edges());
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
-    auto take_form = [&](const HungForm& form, bool slid) {
-      out.on_found_form = true;
-      out.slid = slid;
-      out.sling_tension = form.sling_tension;
-      out.loaded_hook = form.hook;
-      out.loaded_anchors = form.anchors;
-      hook_residual = 0;  // the hook is a node of the found form's statics
-    };
-    if (form_find == FormFind::kSlide) {
-      out.form_found = true;
-      std::optional<HungForm> slid = solve_hung(cn, positions, tents, lift, up, weight, true);
-      if (!slid) return out;
-      take_form(*slid, true);
-      fill_tensions(slid->statics, pieces, out);
+    if (form_find == FormFind::kNever) {
+      const CableSolution s = solve_cable_statics(cn);
+      fill_tensions(s, pieces, out);
+      out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
+      out.max_residual = std::max(s.max_residual, hook_residual);
       return out;
     }
-    CableSolution s = solve_cable_statics(cn);
-    const bool seek = opt_.form_finding && (form_find == FormFind::kAlways ||
-                                            (form_find == FormFind::kWhereUnheld && !s.feasible));
-    if (seek) {
-      out.form_found = true;
-      std::optional<HungForm> lifted = solve_hung(cn, positions, tents, lift, up, weight, false);
-      // An unheld pair takes the found shape if it comes closer to balance; a held one only if
-      // that holds too.
-      if (lifted && (lifted->statics.feasible || (!s.feasible && lifted->statics.max_residual < s.max_residual))) {
-        s = std::move(lifted->statics);
-        take_form(*lifted, false);
-      }
-    }
-    fill_tensions(s, pieces, out);
-    out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
-    out.max_residual = std::max(s.max_residual, hook_residual);
+    out.form_found = true;
+    const bool sliding = form_find == FormFind::kSlide;
+    const std::optional<HungForm> found = solve_hung(cn, positions, tents, lift, up, weight, sliding);
+    if (!found) return out;
+    // The hook is a node of the found form's statics: its balance is in the QP's.
+    out.on_found_form = true;
+    out.slid = sliding;
+    out.sling_tension = found->sling_tension;
+    out.loaded_hook = found->hook;
+    out.loaded_anchors = found->anchors;
+    fill_tensions(found->statics, pieces, out);
     return out;
   }
 
