@@ -120,7 +120,7 @@ SparseQp without_empty_rows(const SparseQp& qp) {
 
 }  // namespace
 
-CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
+CableSolution solve_cable_statics(const CableNetwork& net, double tolerance, bool expect_slip) {
   int rows = 0;
   const std::vector<int> row = node_rows(net, rows);
   const int members = static_cast<int>(net.members.size());
@@ -168,6 +168,7 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance) {
 
   QpOptions options;
   options.tolerance = tolerance;
+  options.expect_infeasible = expect_slip;
   const QpResult r = solve_qp(without_empty_rows(qp), options);
   CableSolution s;
   s.status = r.status;

@@ -68,7 +68,9 @@ std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budge
 }
 
 // The statics of every pair on the net `form_find` names, on `threads` threads (0: all cores);
-// `ms[i]` is pair i's time.
+// `ms[i]` is pair i's time. Neighbours in the list share anchors' edges and mostly the verdict,
+// so each thread tells the QP to expect the one its previous pair had (which saves a run of
+// the interior point where it is right and costs one where it is wrong, changing no result).
 std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, FormFind form_find,
                                      const Vec3& lift, const Vec3& up, double weight, int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
@@ -76,9 +78,11 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
   const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
                                           static_cast<int>(pairs.size())));
   auto work = [&](int t) {
+    bool slipped = false;
     for (size_t i = t; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight, form_find);
+      out[i] = model.solve(*pairs[i], lift, up, weight, form_find, slipped);
+      slipped = !out[i].feasible;
       ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
   };

@@ -496,6 +496,29 @@ TEST(SolveQp, InfeasibilityAgreesWithTheSimplexMethod) {
   EXPECT_LT(infeasible, 35);
 }
 
+// Expecting infeasibility only reorders the runs: on problems that slip and on ones that hold
+// (the same random right-hand sides as above), the status, x and its residual are bitwise those
+// of the usual order.
+TEST(SolveQp, ExpectingInfeasibilityChangesNoResult) {
+  Rng rng(5);
+  int slipped = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int m = 4 + trial % 7, n = m + 2 + trial % 5;
+    SparseQp p = random_feasible(m, n, 100 + trial);
+    for (int i = 0; i < m; ++i) p.b[i] = rng.uniform(-10, 30);
+    QpOptions expecting;
+    expecting.expect_infeasible = true;
+    const QpResult usual = solve_qp(p), hinted = solve_qp(p, expecting);
+    slipped += usual.status == QpStatus::kInfeasible;
+    ASSERT_EQ(hinted.status, usual.status) << "trial " << trial;
+    ASSERT_EQ(hinted.x.size(), usual.x.size());
+    EXPECT_EQ(std::memcmp(hinted.x.data(), usual.x.data(), sizeof(double) * usual.x.size()), 0) << "trial " << trial;
+    EXPECT_EQ(hinted.equality_residual, usual.equality_residual) << "trial " << trial;
+  }
+  EXPECT_GT(slipped, 5);
+  EXPECT_LT(slipped, 35);
+}
+
 TEST(SolveQp, SameInputGivesBitwiseTheSameResult) {
   const SparseQp p = random_feasible(40, 120, 99);
   const SparseQp copy = p;

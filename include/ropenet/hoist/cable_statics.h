@@ -56,8 +56,9 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
 /// opposite sides).
 std::vector<Vec3> extreme_rays(const std::vector<Vec3>& rays);
 
-/// Solves the statics. `tolerance` is relative to the largest load.
-CableSolution solve_cable_statics(const CableNetwork& network, double tolerance = 1e-9);
+/// Solves the statics. `tolerance` is relative to the largest load. `expect_slip`: the caller
+/// expects no balance (QpOptions::expect_infeasible) — the same result, sooner if so.
+CableSolution solve_cable_statics(const CableNetwork& network, double tolerance = 1e-9, bool expect_slip = false);
 
 /// The same on a network whose geometry was found rather than built (a form-found net): there a
 /// node in the air that a rope only passes through (two members, no load, no contact) is

@@ -28,6 +28,11 @@ struct QpOptions {
   /// Interior-point iterations per run. A solve makes one run (typically 15–25 iterations), two
   /// when the problem is infeasible, up to four when its multipliers are very large.
   int max_iterations = 100;
+  /// The caller expects no x ≥ 0 to meet A x = b (the previous, similar problem had none): the
+  /// least-residual run goes first, and only if it finds the problem feasible, or nearly so,
+  /// does the usual order follow. It changes no result, only the time: one run instead of two
+  /// for an infeasible problem, one more for a feasible one.
+  bool expect_infeasible = false;
 };
 
 enum class QpStatus {

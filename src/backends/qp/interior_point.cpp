@@ -26,6 +26,8 @@
 //     there: a degenerate LP can creep for its last digits to the iteration limit.)
 //  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³
 //     (unless tried), then × 10⁶.
+// A caller expecting infeasibility (QpOptions::expect_infeasible) has phase 1 run first: it
+// depends on no earlier run, so where it decides clearly the result is the same, in one run.
 // The verdicts agreed with GLPK's simplex on all of ~2700 cable-statics problems (the generator
 // of bench/qp_compare.cpp, nets of 25–100 knots, 10–60 % of them slipping).
 //
@@ -41,6 +43,7 @@
 // same output.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -517,6 +520,28 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
     return a;
   };
 
+  // Phase 1 (step 3 below) does not depend on the runs before it, so it can go first: where it
+  // finds the least residual clearly above the tolerance (≥ kNearlyFeasible, so that no
+  // elastic run could have met the tolerance either) the verdict and x are those of the usual
+  // order, else the usual order follows and takes this run's outcome at step 3.
+  const VectorXd row_weight = (s.beta / std::max(1.0, max_abs(problem.b))) * s.row.cwiseInverse();
+  auto decides_infeasible = [&](const Attempt& least) {
+    return (least.end == PhaseEnd::kConverged || least.end == PhaseEnd::kClearlyInfeasible) &&
+           least.result.equality_residual > options.feasibility_tolerance;
+  };
+  auto infeasible = [&](Attempt least) {
+    least.result.status = QpStatus::kInfeasible;
+    least.result.iterations = iterations;
+    least.result.y.setZero();
+    least.result.z.setZero();
+    return least.result;
+  };
+  std::optional<Attempt> early;
+  if (options.expect_infeasible) {
+    early = run(phase_one(s), &row_weight);
+    if (decides_infeasible(*early) && early->result.equality_residual >= kNearlyFeasible) return infeasible(*early);
+  }
+
   // 1. Elastic QP: the slacks vanish when the QP is feasible and ρ exceeds its multipliers.
   auto solved = [&](const Attempt& a) {
     return a.end == PhaseEnd::kConverged &&
@@ -539,15 +564,8 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   // creep for the last digits to the iteration limit; once it is close (error ≤ kVerdictError)
   // with a residual far above the tolerance (≥ kClearlyInfeasible), the least residual, short
   // of the iterate's by no more than about the error, is too: infeasible, and it stops there.
-  const VectorXd row_weight = (s.beta / std::max(1.0, max_abs(problem.b))) * s.row.cwiseInverse();
-  Attempt least = run(phase_one(s), &row_weight);
-  if ((least.end == PhaseEnd::kConverged || least.end == PhaseEnd::kClearlyInfeasible) &&
-      least.result.equality_residual > options.feasibility_tolerance) {
-    least.result.status = QpStatus::kInfeasible;
-    least.result.y.setZero();
-    least.result.z.setZero();
-    return least.result;
-  }
+  const Attempt least = early ? *early : run(phase_one(s), &row_weight);
+  if (decides_infeasible(least)) return infeasible(least);
 
   // 4. Feasible: the multipliers exceed ρ (unbounded when a rope is forced slack, as a knot
   // whose ropes all lie on one side: it could move off freely), or the elastic QP was unbounded

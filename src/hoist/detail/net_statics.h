@@ -61,8 +61,10 @@ class NetStatics {
     return s[0] > 0 && s[1] > 0;
   }
 
+  // `expect_slip`: the unmoved net is not expected to hold (a hint for the QP's order of runs;
+  // the result is the same).
   PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
-                    FormFind form_find = FormFind::kNever) const {
+                    FormFind form_find = FormFind::kNever, bool expect_slip = false) const {
     PairStatics out;
     std::array<Vec3, 2> sling;
     for (int i = 0; i < 2; ++i) sling[i] = (lift - pair.anchors[i].position).normalized();
@@ -94,7 +96,7 @@ class NetStatics {
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
     if (form_find == FormFind::kNever) {
-      const CableSolution s = solve_cable_statics(cn);
+      const CableSolution s = solve_cable_statics(cn, 1e-9, expect_slip);
       fill_tensions(s, pieces, out);
       out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
       out.max_residual = std::max(s.max_residual, hook_residual);
