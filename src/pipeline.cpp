@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iomanip>
+#include <sstream>
 
 #include "ropenet/core/errors.h"
 #include "ropenet/core/knot_geometry.h"
@@ -98,10 +100,22 @@ void plan_hoist_stage(RunResult& result, const RunOptions& options, Progress* pr
                    ", max stress " + std::to_string(st.max_stress_ratio).substr(0, 5) + " of the limit");
   if (progress && st.slid_pairs > 0)
     progress->note(std::to_string(st.slid_pairs) + " pairs slid on the object (no other statics held them), " +
-                   std::to_string(st.slid_held) + " hold" +
-                   (st.chosen_slid ? "; the plan's object hangs " + std::to_string(h.plan.tilt_deg).substr(0, 4) +
-                                         "° off level"
-                                   : ""));
+                   std::to_string(st.slid_held) + " hold");
+  if (progress && h.found) {
+    const HoistPlan& p = h.plan;
+    auto fixed = [](double x, int digits) {
+      std::ostringstream o;
+      o << std::fixed << std::setprecision(digits) << x;
+      return o.str();
+    };
+    std::string note = "slings cut to " + fixed(p.sling_length_m[0], 3) + " m and " + fixed(p.sling_length_m[1], 3) + " m";
+    if (p.unleveled_tilt_deg > 0)
+      note += ", one shortened to level the object (it would hang " + fixed(p.unleveled_tilt_deg, 1) +
+              "° off level); it hangs " + fixed(p.tilt_deg, 1) + "° off level across the slings' plane";
+    else if (p.loaded_shape)
+      note += "; it hangs " + fixed(p.tilt_deg, 1) + "° off level";
+    progress->note(note);
+  }
   if (progress) {
     progress->fact("candidate_pairs", st.candidate_pairs);
     progress->fact("feasible_pairs", st.feasible_pairs);

@@ -67,11 +67,11 @@ std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budge
   return out;
 }
 
-// The statics of every pair on the net `form_find` names, on `threads` threads (0: all cores);
+// The statics of every pair on the net `net` names, on `threads` threads (0: all cores);
 // `ms[i]` is pair i's time. Neighbours in the list share anchors' edges and mostly the verdict,
 // so each thread tells the QP to expect the one its previous pair had (which saves a run of
 // the interior point where it is right and costs one where it is wrong, changing no result).
-std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, FormFind form_find,
+std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, FormFind net,
                                      const Vec3& lift, const Vec3& up, double weight, int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
   ms.assign(pairs.size(), 0.0);
@@ -81,7 +81,7 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
     bool slipped = false;
     for (size_t i = t; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight, form_find, slipped);
+      out[i] = model.solve(*pairs[i], lift, up, weight, {net, slipped});
       slipped = !out[i].feasible;
       ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -149,6 +149,7 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
   plan.loaded_shape = best.statics.on_found_form;
   plan.loaded_hook = best.statics.loaded_hook;
   plan.loaded_anchors = best.statics.loaded_anchors;
+  for (int i = 0; i < 2; ++i) plan.sling_length_m[i] = best.statics.sling_length[i] * opt.meters_per_unit;
   plan.material.name = m.name;
   plan.material.diameter_m = opt.rope_diameter_m;
   plan.material.yield_pa = m.stress_limit_pa;
@@ -210,13 +211,56 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
   return static_cast<int>(unheld.size());
 }
 
+// The hook's offset from the plumb line through `cog`, along the horizontal from anchor 2 to
+// anchor 1 (the one direction that the slings' lengths move it in).
+double hook_offset(const PairStatics& s, const Vec3& cog, const Vec3& up) {
+  const Vec3 across = s.loaded_anchors[0] - s.loaded_anchors[1];
+  const Vec3 e = (across - across.dot(up) * up).normalized();
+  return (s.loaded_hook - cog).dot(e);
+}
+
+// A found form's hook sits where the slings balance the weight — off the plumb line where the
+// net slid or lifted unevenly, and hung from it the object tilts until its centre of gravity is
+// under the hook. A sling cut shorter by δ draws the hook its way by about δ / (cos α₁ + cos α₂)
+// (α: the slings' angles to the horizontal); the secant method on δ, from that first step,
+// finds the cut that puts the loaded hook on the plumb line. The leveled statics replaces the
+// chosen one if it holds, and stays safe where that was. Returns whether it did.
+bool level_hook(const NetStatics& model, const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
+                const Vec3& cog, double area, const MaterialSpec& material, FormFind net, PairStatics& chosen) {
+  constexpr int kLevelSolves = 6;
+  constexpr double kLevel = 1e-3;  // unit frame: the hook this near the plumb line is on it
+  double f0 = hook_offset(chosen, cog, up);
+  if (std::abs(f0) <= kLevel) return false;
+  double slope = 0;  // d offset / d δ, from the geometry
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 sling = (chosen.loaded_hook - chosen.loaded_anchors[i]).normalized();
+    slope += std::sqrt(std::max(0.0, 1 - sling.dot(up) * sling.dot(up)));
+  }
+  double d0 = 0, d1 = -f0 * slope;
+  const bool was_safe = max_of(chosen.edge_max_tension) / area <= material.stress_limit_pa;
+  for (int k = 0; k < kLevelSolves; ++k) {
+    const std::array<double, 2> shorter = {std::max(d1, 0.0), std::max(-d1, 0.0)};
+    PairStatics s = model.solve(pair, lift, up, weight, {net, false, shorter});
+    if (!s.on_found_form || !s.feasible) return false;
+    const double f1 = hook_offset(s, cog, up);
+    if (std::abs(f1) <= kLevel) {
+      if (was_safe && max_of(s.edge_max_tension) / area > material.stress_limit_pa) return false;
+      chosen = std::move(s);
+      return true;
+    }
+    const double d2 = std::abs(f1 - f0) > 1e-12 ? d1 - f1 * (d1 - d0) / (f1 - f0) : d1 - f1 * slope;
+    d0 = d1, f0 = f1, d1 = d2;
+  }
+  return false;
+}
+
 }  // namespace
 
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options) {
   const NetStatics model(surface, net, options);
   PairStatics s = model.solve(pair, lift_point, up, weight_n);
-  if (!s.feasible && options.form_finding) take_if_closer(s, model.solve(pair, lift_point, up, weight_n, FormFind::kLifted));
+  if (!s.feasible && options.form_finding) take_if_closer(s, model.solve(pair, lift_point, up, weight_n, {FormFind::kLifted}));
   return s;
 }
 
@@ -289,6 +333,15 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     if (best.safe) break;
   }
   result.found = best.pair.has_value();
+  if (result.found && best.statics.on_found_form) {
+    const double tilt = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
+    const FormFind net = best.statics.slid ? FormFind::kSlide : FormFind::kLifted;
+    if (level_hook(model, *best.pair, result.plan.lift_point, up, weight, cog, area, *material, net, best.statics)) {
+      best.safe = max_of(best.statics.edge_max_tension) / area <= material->stress_limit_pa;
+      fill_plan(result.plan, best, *material, opt);
+      result.plan.unleveled_tilt_deg = tilt;
+    }
+  }
   if (result.found) {
     st.max_stress_ratio = result.plan.max_stress_pa / material->stress_limit_pa;
     st.max_knot_residual = best.statics.max_residual / std::max(weight, 1e-12);

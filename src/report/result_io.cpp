@@ -117,6 +117,7 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
           {"mass_kg", h.mass_kg},
           {"anchors", anchors},
           {"sling_tension_n", {h.sling_tension_n[0], h.sling_tension_n[1]}},
+          {"sling_lengths_m", {h.sling_length_m[0], h.sling_length_m[1]}},
           {"edge_tension_n", tensions},
           {"edge_stress_pa", h.edge_stress_pa},
           {"material",
@@ -130,6 +131,7 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
     out["loaded_shape"] = {{"hook", vec(frame.to_model(h.loaded_hook))},
                            {"anchors", {vec(frame.to_model(h.loaded_anchors[0])), vec(frame.to_model(h.loaded_anchors[1]))}},
                            {"tilt_deg", h.tilt_deg}};
+  if (h.loaded_shape && h.unleveled_tilt_deg > 0) out["loaded_shape"]["unleveled_tilt_deg"] = h.unleveled_tilt_deg;
   return out;
 }
 
@@ -485,6 +487,7 @@ HoistPlan read_hoist(const json& h) {
     plan.anchors[i].position = read_vec(h.at("anchors").at(i).at("position"), "anchor");
     plan.anchors[i].edge = h.at("anchors").at(i).at("edge").get<int>();
     plan.sling_tension_n[i] = h.at("sling_tension_n").at(i).get<double>();
+    if (h.contains("sling_lengths_m")) plan.sling_length_m[i] = h.at("sling_lengths_m").at(i).get<double>();
   }
   for (const json& t : h.at("edge_tension_n"))
     plan.edge_tension_n.push_back({t.at(0).get<double>(), t.at(1).get<double>()});
@@ -501,6 +504,7 @@ HoistPlan read_hoist(const json& h) {
     plan.loaded_hook = read_vec(l.at("hook"), "loaded_shape.hook");
     for (int i = 0; i < 2; ++i) plan.loaded_anchors[i] = read_vec(l.at("anchors").at(i), "loaded_shape.anchors");
     plan.tilt_deg = l.value("tilt_deg", 0.0);
+    plan.unleveled_tilt_deg = l.value("unleveled_tilt_deg", 0.0);
   }
   return plan;
 }

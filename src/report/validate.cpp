@@ -11,6 +11,7 @@
 
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/knot_geometry.h"
+#include "ropenet/hoist/materials.h"
 #include "ropenet/tighten/tighten.h"
 
 namespace ropenet {
@@ -345,6 +346,19 @@ void check_hoist(Context& c) {
   const Vec3 net_force = h.sling_tension_n[0] * l1 + h.sling_tension_n[1] * l2 + weight * up;
   if (net_force.norm() > c.opt.hook_balance_rel * std::max(weight, 1e-12))
     problems.push_back("the hook is not in balance (residual " + num(net_force.norm()) + " N)");
+  // Each sling spans what it was cut to, stretched by its tension (t L / EA; a found form's
+  // sling is a spring of that stiffness, the unmoved net's is taken at its cut length).
+  const MaterialSpec* material = find_material(h.material.name);
+  const double ea = material ? material->youngs_modulus_pa * M_PI * h.material.diameter_m * h.material.diameter_m / 4 : 0;
+  for (int i = 0; i < 2; ++i) {
+    if (h.sling_length_m[i] <= 0) continue;  // not given (an older file)
+    const Vec3 from = h.loaded_shape ? h.loaded_hook : h.lift_point;
+    const Vec3 to = h.loaded_shape ? h.loaded_anchors[i] : h.anchors[i].position;
+    const double span = (from - to).norm() * c.result.meters_per_unit, cut = h.sling_length_m[i];
+    const double stretch = h.loaded_shape && ea > 0 ? h.sling_tension_n[i] / ea : 0;
+    if (std::abs(span - cut * (1 + stretch)) > 1e-3 * cut)
+      problems.push_back("sling " + std::to_string(i + 1) + " is cut to " + num(cut) + " m but spans " + num(span) + " m");
+  }
   double max_stress = 0;
   for (double s : h.edge_stress_pa) max_stress = std::max(max_stress, s);
   if (h.edge_stress_pa.size() != c.graph.edges.size() || h.edge_tension_n.size() != c.graph.edges.size())

@@ -266,7 +266,9 @@ TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
 // ropes pull the rims along the faces, which no friction holds with the net where it lay, so no
 // pair holds on the unmoved or the lifted net. Slid on the frictionless box — the slings tied
 // to a hook the weight pulls up — the net balances, and the plan is safe; the hook balances
-// along the loaded slings, and the box hangs a few degrees off level.
+// along the loaded slings. Slid, the box would hang a few degrees off level: one sling is cut
+// shorter until the loaded hook is in the vertical plane through the centre of gravity across
+// the anchors, so the tilt left is across the slings' plane, which their lengths cannot change.
 TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
   const TightenedModel model = tightened("shape:cube");
   ASSERT_TRUE(model.run.net.has_value());
@@ -285,6 +287,18 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
   EXPECT_LE(hook_imbalance(slid.plan, model.run.intake.up), 1e-6 * 100 * kGravity);
   EXPECT_GT(slid.plan.tilt_deg, 0);
   EXPECT_LT(slid.plan.tilt_deg, 10);
+  EXPECT_GT(slid.plan.unleveled_tilt_deg, slid.plan.tilt_deg);  // leveled
+  const HoistPlan& p = slid.plan;
+  const Vec3 up = model.run.intake.up.normalized();
+  Vec3 across = p.loaded_anchors[0] - p.loaded_anchors[1];
+  across = (across - across.dot(up) * up).normalized();
+  EXPECT_LE(std::abs((p.loaded_hook - p.center_of_gravity).dot(across)), 1e-3);  // in the plumb plane
+  EXPECT_NE(p.sling_length_m[0], p.sling_length_m[1]);
+  for (int i = 0; i < 2; ++i) {  // a sling under load is no shorter than it was cut
+    const double loaded = (p.loaded_hook - p.loaded_anchors[i]).norm() * model.hoist.meters_per_unit;
+    EXPECT_GE(loaded, p.sling_length_m[i] * (1 - 1e-9));
+    EXPECT_LE(loaded, p.sling_length_m[i] * 1.05);
+  }
 }
 
 }  // namespace

@@ -172,6 +172,14 @@ TEST(Validate, HoistPlanChecks) {
   bad = r;
   bad.hoist->lift_point.z() += 0.5;  // slings too steep
   EXPECT_EQ(status_of(validate_written(bad), "hoist"), Status::kFail);
+  // Slings cut to span lift point to anchor pass; one cut 2 % long does not.
+  RunResult cut = r;
+  const double metres = r.intake.meters_per_unit / r.intake.frame.scale;
+  for (int i = 0; i < 2; ++i) cut.hoist->sling_length_m[i] = (h.lift_point - h.anchors[i].position).norm() * metres;
+  const auto cut_report = validate_written(cut);
+  EXPECT_EQ(status_of(cut_report, "hoist"), Status::kPass) << cut_report.text();
+  cut.hoist->sling_length_m[1] *= 1.02;
+  EXPECT_EQ(status_of(validate_written(cut), "hoist"), Status::kFail);
 
   // A plan on a net slid into its loaded shape balances the hook along the loaded slings: the
   // hook 0.05 off the plumb line, the slings' tensions solved for it, pass; the unloaded

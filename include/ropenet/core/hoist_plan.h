@@ -41,6 +41,11 @@ struct HoistPlan {
   Vec3 loaded_hook = Vec3::Zero();
   std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
   double tilt_deg = 0;  ///< see hanging_tilt
+  /// The tilt with both slings cut to reach the lift point, where one was cut shorter to level
+  /// the object (then tilt_deg is what is left); 0 if neither was.
+  double unleveled_tilt_deg = 0;
+  /// Each sling's length as cut, unloaded, in metres: to the lift point, less any leveling cut.
+  std::array<double, 2> sling_length_m{0, 0};
 };
 
 /// The object's tilt when it hangs from a hook at `hook` (radians): the angle at the centre of

@@ -83,6 +83,9 @@ struct PairStatics {
 
   Vec3 loaded_hook = Vec3::Zero();
   std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
+  /// Each sling's length as cut, unloaded (unit frame): lift point to anchor, less what it was
+  /// shortened by to level the object.
+  std::array<double, 2> sling_length{0, 0};
 };
 
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).

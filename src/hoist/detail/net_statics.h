@@ -24,6 +24,15 @@ namespace ropenet::detail {
 // frictionless object. The caller chooses between them (src/hoist/plan.cpp).
 enum class FormFind { kNever, kLifted, kSlide };
 
+// How one pair's statics is solved: on which net, whether the unmoved net is expected to slip
+// (a hint for the QP's order of runs; the result is the same), and on a found form how much
+// shorter than lift point to anchor each sling is cut (to level the hanging object).
+struct SolveAs {
+  FormFind net = FormFind::kNever;
+  bool expect_slip = false;
+  std::array<double, 2> shorter{0, 0};  // unit frame
+};
+
 // What the statics of every pair share: the knots' ropes and contacts, read once.
 class NetStatics {
  public:
@@ -61,10 +70,7 @@ class NetStatics {
     return s[0] > 0 && s[1] > 0;
   }
 
-  // `expect_slip`: the unmoved net is not expected to hold (a hint for the QP's order of runs;
-  // the result is the same).
-  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
-                    FormFind form_find = FormFind::kNever, bool expect_slip = false) const {
+  PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight, const SolveAs& as = {}) const {
     PairStatics out;
     std::array<Vec3, 2> sling;
     for (int i = 0; i < 2; ++i) sling[i] = (lift - pair.anchors[i].position).normalized();
@@ -95,16 +101,17 @@ class NetStatics {
     std::vector<std::vector<int>> pieces(net_.num_edges());
     for (int e = 0; e < net_.num_edges(); ++e) add_edge_members(e, pair, tents, sling, knots, cn, positions, pieces[e]);
 
-    if (form_find == FormFind::kNever) {
-      const CableSolution s = solve_cable_statics(cn, 1e-9, expect_slip);
+    for (int i = 0; i < 2; ++i) out.sling_length[i] = (lift - pair.anchors[i].position).norm();
+    if (as.net == FormFind::kNever) {
+      const CableSolution s = solve_cable_statics(cn, 1e-9, as.expect_slip);
       fill_tensions(s, pieces, out);
       out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
       out.max_residual = std::max(s.max_residual, hook_residual);
       return out;
     }
     out.form_found = true;
-    const bool sliding = form_find == FormFind::kSlide;
-    const std::optional<HungForm> found = solve_hung(cn, positions, tents, lift, up, weight, sliding);
+    const bool sliding = as.net == FormFind::kSlide;
+    const std::optional<HungForm> found = solve_hung(cn, positions, tents, lift, up, weight, sliding, as.shorter);
     if (!found) return out;
     // The hook is a node of the found form's statics: its balance is in the QP's.
     out.on_found_form = true;
@@ -112,6 +119,7 @@ class NetStatics {
     out.sling_tension = found->sling_tension;
     out.loaded_hook = found->hook;
     out.loaded_anchors = found->anchors;
+    out.sling_length = found->sling_length;
     fill_tensions(found->statics, pieces, out);
     return out;
   }
@@ -490,21 +498,26 @@ class NetStatics {
     std::array<double, 2> sling_tension{0, 0};
     Vec3 hook = Vec3::Zero();
     std::array<Vec3, 2> anchors;
+    std::array<double, 2> sling_length{0, 0};  // unloaded, as cut
   };
   std::optional<HungForm> solve_hung(CableNetwork cn, std::vector<Vec3> positions, const std::array<Tent, 2>& tents,
-                                     const Vec3& lift, const Vec3& up, double weight, bool sliding) const {
+                                     const Vec3& lift, const Vec3& up, double weight, bool sliding,
+                                     const std::array<double, 2>& shorter) const {
     const int hook = static_cast<int>(cn.nodes.size());
     CableNode hook_node;
     hook_node.load = weight * up.normalized();
     cn.nodes.push_back(hook_node);
     positions.push_back(lift);
     const size_t first_sling = cn.members.size();
-    for (const Tent& t : tents) {
+    std::array<double, 2> sling_length;
+    for (int i = 0; i < 2; ++i) {
+      const Tent& t = tents[i];
       cn.nodes[t.node].load = Vec3::Zero();
       CableMember m;
       m.a = t.node;
       m.b = hook;
-      m.compliance = (lift - positions[t.node]).norm();
+      sling_length[i] = std::max(1e-3, (lift - positions[t.node]).norm() - shorter[i]);
+      m.compliance = sling_length[i];
       cn.members.push_back(m);
     }
     if (!find_form(sliding, cn, positions)) return std::nullopt;
@@ -515,6 +528,7 @@ class NetStatics {
     t.resize(first_sling);
     out.hook = positions[hook];
     for (int i = 0; i < 2; ++i) out.anchors[i] = positions[tents[i].node];
+    out.sling_length = sling_length;
     return out;
   }
 
