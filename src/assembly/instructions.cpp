@@ -76,7 +76,11 @@ std::string assembly_markdown(const AssemblyGuide& g, const std::string& object_
     md += "\n## Hoisting\n\nAttach the two slings to the net at the anchors (on edges " +
           std::to_string(hoist->anchors[0].edge) + " and " + std::to_string(hoist->anchors[1].edge) +
           ", positions in `ropenet.json`), tensions " + fixed(hoist->sling_tension_n[0], 0) + " N and " +
-          fixed(hoist->sling_tension_n[1], 0) + " N; the hook goes above the centre of gravity. The largest rope "
+          fixed(hoist->sling_tension_n[1], 0) + " N; the hook goes above the centre of gravity" +
+          (hoist->sling_length_m[0] > 0 ? ", the slings cut to " + fixed(hoist->sling_length_m[0], 3) + " m and " +
+                                              fixed(hoist->sling_length_m[1], 3) + " m from anchor to hook"
+                                        : std::string()) +
+          ". The largest rope "
           "stress is " + fixed(hoist->max_stress_pa / hoist->material.yield_pa * 100, 0) + " % of the " +
           hoist->material.name + " limit.\n";
   }
