@@ -120,7 +120,7 @@ SparseQp without_empty_rows(const SparseQp& qp) {
 
 }  // namespace
 
-CableSolution solve_cable_statics(const CableNetwork& net, double tolerance, bool expect_slip) {
+CableSolution solve_cable_statics(const CableNetwork& net, const QpOptions& options) {
   int rows = 0;
   const std::vector<int> row = node_rows(net, rows);
   const int members = static_cast<int>(net.members.size());
@@ -166,13 +166,11 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance, boo
   qp.A.resize(rows, columns);
   qp.A.setFromTriplets(entries.begin(), entries.end());
 
-  QpOptions options;
-  options.tolerance = tolerance;
-  options.expect_infeasible = expect_slip;
   const QpResult r = solve_qp(without_empty_rows(qp), options);
   CableSolution s;
   s.status = r.status;
   s.iterations = r.iterations;
+  s.penalty = r.penalty;
   s.tension.assign(members, 0.0);
   for (int m = 0; m < members; ++m) s.tension[m] = std::max(0.0, r.x[m]) * scale;
   // The residual is measured on the returned forces, not taken from the solver.
@@ -187,7 +185,7 @@ CableSolution solve_cable_statics(const CableNetwork& net, double tolerance, boo
     }
   }
   for (int m = 0; m < members; ++m) s.energy += 0.5 * net.members[m].compliance * s.tension[m] * s.tension[m];
-  s.feasible = r.status == QpStatus::kOptimal && s.max_residual <= std::max(1e-6, 1e3 * tolerance) * scale;
+  s.feasible = r.status == QpStatus::kOptimal && s.max_residual <= std::max(1e-6, 1e3 * options.tolerance) * scale;
   return s;
 }
 
@@ -226,7 +224,7 @@ Chains chain_members(const CableNetwork& net) {
 
 }  // namespace
 
-CableSolution solve_cable_statics_of_form(const CableNetwork& net, double tolerance) {
+CableSolution solve_cable_statics_of_form(const CableNetwork& net, const QpOptions& options) {
   Chains c = chain_members(net);
   // The merged network: the nodes that are not passed through, one member per chain, running
   // from the chain's end at one kept node to its end at the other.
@@ -261,7 +259,7 @@ CableSolution solve_cable_statics_of_form(const CableNetwork& net, double tolera
       }
     }
   }
-  CableSolution s = solve_cable_statics(merged, tolerance);
+  CableSolution s = solve_cable_statics(merged, options);
   std::vector<double> per_chain = std::move(s.tension);
   s.tension.assign(net.members.size(), 0.0);
   for (size_t m = 0; m < net.members.size(); ++m) s.tension[m] = per_chain[chain_of[m]];

@@ -16,6 +16,8 @@ namespace {
 using detail::NetStatics;
 using detail::FormFind;
 
+constexpr double kLargestFirstPenalty = 1e7;  // a first QP that needed more is not followed
+
 double top_of(const TriMesh& surface, const Vec3& up) {
   double top = -1e300;
   for (int v = 0; v < surface.num_vertices(); ++v) top = std::max(top, surface.vertex(v).dot(up));
@@ -75,13 +77,21 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
                                      const Vec3& lift, const Vec3& up, double weight, int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
   ms.assign(pairs.size(), 0.0);
+  if (pairs.empty()) return out;
   const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
                                           static_cast<int>(pairs.size())));
+  // The first pair, alone: its QP tells the elastic penalty the net's QPs need (a net near a
+  // mechanism, as the mug's, needs 10⁷ where most need 10⁴: one run instead of two), and the
+  // others start there — the same start whatever the thread count.
+  const auto first_start = std::chrono::steady_clock::now();
+  out[0] = model.solve(*pairs[0], lift, up, weight, {net});
+  ms[0] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_start).count();
+  const double penalty = std::clamp(out[0].qp_penalty, QpOptions{}.first_penalty, kLargestFirstPenalty);
   auto work = [&](int t) {
-    bool slipped = false;
-    for (size_t i = t; i < pairs.size(); i += n) {
+    bool slipped = !out[0].feasible;
+    for (size_t i = t + 1; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight, {net, slipped});
+      out[i] = model.solve(*pairs[i], lift, up, weight, {net, slipped, {0, 0}, penalty});
       slipped = !out[i].feasible;
       ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }

@@ -519,6 +519,27 @@ TEST(SolveQp, ExpectingInfeasibilityChangesNoResult) {
   EXPECT_LT(slipped, 35);
 }
 
+// The run that solved a problem reports its penalty; a larger first penalty reaches the same
+// optimum (the ℓ1 penalty is exact once ρ exceeds the multipliers; every qᵢ > 0 here, as in
+// the cable statics, so the optimum is one point).
+TEST(SolveQp, TheFirstPenaltyIsAStartNotAnAnswer) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SparseQp p = random_feasible(20, 60, seed);
+    p.q = p.q.cwiseMax(0.05);
+    const QpResult usual = solve_qp(p);
+    QpOptions large;
+    large.first_penalty = 1e7;
+    const QpResult started = solve_qp(p, large);
+    ASSERT_EQ(usual.status, QpStatus::kOptimal);
+    ASSERT_EQ(started.status, QpStatus::kOptimal);
+    EXPECT_EQ(usual.penalty, 1e4);
+    EXPECT_EQ(started.penalty, 1e7);
+    // To the optimality test's accuracy, whose slack block is relative to 1 + ρ.
+    EXPECT_LE((usual.x - started.x).lpNorm<Eigen::Infinity>(), 1e-5 * std::max(1.0, usual.x.lpNorm<Eigen::Infinity>()));
+    EXPECT_LE(started.equality_residual, 1e-7);
+  }
+}
+
 TEST(SolveQp, SameInputGivesBitwiseTheSameResult) {
   const SparseQp p = random_feasible(40, 120, 99);
   const SparseQp copy = p;

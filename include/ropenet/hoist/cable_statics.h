@@ -44,6 +44,7 @@ struct CableSolution {
   int worst_node = -1;            ///< where it is
   double energy = 0;              ///< ½ Σ t² compliance
   int iterations = 0;
+  double penalty = 0;             ///< the QP's elastic penalty that solved it (QpResult::penalty)
 };
 
 /// Friction pyramid inscribed in the cone of half-angle atan μ about `normal`: four
@@ -56,15 +57,15 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
 /// opposite sides).
 std::vector<Vec3> extreme_rays(const std::vector<Vec3>& rays);
 
-/// Solves the statics. `tolerance` is relative to the largest load. `expect_slip`: the caller
-/// expects no balance (QpOptions::expect_infeasible) — the same result, sooner if so.
-CableSolution solve_cable_statics(const CableNetwork& network, double tolerance = 1e-9, bool expect_slip = false);
+/// Solves the statics. `qp.tolerance` is relative to the largest load; its hints
+/// (expect_infeasible, first_penalty) only change how soon the answer comes.
+CableSolution solve_cable_statics(const CableNetwork& network, const QpOptions& qp = {});
 
 /// The same on a network whose geometry was found rather than built (a form-found net): there a
 /// node in the air that a rope only passes through (two members, no load, no contact) is
 /// straight only to the form-finding's tolerance, and taken as it is, the few millionths of a
 /// radian its rope bends by would have to balance with no tension at all. Such a node's two
 /// members are solved as one rope; the solution gives each member its rope's tension.
-CableSolution solve_cable_statics_of_form(const CableNetwork& network, double tolerance = 1e-9);
+CableSolution solve_cable_statics_of_form(const CableNetwork& network, const QpOptions& qp = {});
 
 }  // namespace ropenet

@@ -86,6 +86,7 @@ struct PairStatics {
   /// Each sling's length as cut, unloaded (unit frame): lift point to anchor, less what it was
   /// shortened by to level the object.
   std::array<double, 2> sling_length{0, 0};
+  double qp_penalty = 0;  ///< the unmoved net's QP: the elastic penalty that solved it (0: none)
 };
 
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).

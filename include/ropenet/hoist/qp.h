@@ -33,6 +33,10 @@ struct QpOptions {
   /// does the usual order follow. It changes no result, only the time: one run instead of two
   /// for an infeasible problem, one more for a feasible one.
   bool expect_infeasible = false;
+  /// The elastic penalty ρ of the first run, in the solver's scaled units (× 10³ and × 10⁶ follow
+  /// if the slacks do not vanish). A problem whose multipliers exceed 10⁴ (a net near a
+  /// mechanism) solves in one run from a larger first ρ instead of two.
+  double first_penalty = 1e4;
 };
 
 enum class QpStatus {
@@ -59,6 +63,7 @@ struct QpResult {
   /// or within 100 × tolerance when rounding stopped the last digits.
   double optimality_error = 0;
   int iterations = 0;            ///< interior-point iterations, all phases
+  double penalty = 0;            ///< ρ of the run that solved it (kOptimal), else 0
 };
 
 /// Solves the QP. Deterministic: the same problem gives bitwise the same result. Throws

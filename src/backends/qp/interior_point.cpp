@@ -59,7 +59,6 @@ using Eigen::VectorXd;
 using SpMat = Eigen::SparseMatrix<double>;
 
 // All in scaled units, where x, b, q, c and the multipliers of a well-posed problem are O(1).
-constexpr double kRho = 1e4;                  // elastic penalty of the first run
 constexpr double kStepToBoundary = 0.995;     // fraction of the longest step keeping v, z > 0
 constexpr double kDualRegularisation = 1e-14; // δ
 constexpr double kPhaseOneProximal = 1e-10;   // ε of phase 1
@@ -547,7 +546,13 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
     return a.end == PhaseEnd::kConverged &&
            a.result.equality_residual <= options.feasibility_tolerance;
   };
-  Attempt attempt = run(elastic_phase(s, kRho));
+  const double rho = options.first_penalty;
+  auto elastic = [&](double penalty) {
+    Attempt a = run(elastic_phase(s, penalty));
+    a.result.penalty = penalty;
+    return a;
+  };
+  Attempt attempt = elastic(rho);
   if (solved(attempt)) return attempt.result;
 
   // 2. Slacks all but gone: the multipliers most likely exceed ρ (a near-mechanism of the net),
@@ -555,8 +560,8 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   // would say (phase 1 can stop a little above the least residual when that is near zero).
   double tried_rho = 0;
   if (attempt.result.equality_residual < kNearlyFeasible) {
-    tried_rho = kRho * 1e3;
-    attempt = run(elastic_phase(s, tried_rho));
+    tried_rho = rho * 1e3;
+    attempt = elastic(tried_rho);
     if (solved(attempt)) return attempt.result;
   }
 
@@ -570,11 +575,12 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   // 4. Feasible: the multipliers exceed ρ (unbounded when a rope is forced slack, as a knot
   // whose ropes all lie on one side: it could move off freely), or the elastic QP was unbounded
   // for this ρ. A larger ρ takes the slacks below the tolerance.
-  for (double rho : {kRho * 1e3, kRho * 1e6}) {
-    if (rho == tried_rho) continue;
-    attempt = run(elastic_phase(s, rho));
+  for (double larger : {rho * 1e3, rho * 1e6}) {
+    if (larger == tried_rho) continue;
+    attempt = elastic(larger);
     if (solved(attempt)) return attempt.result;
   }
+  attempt.result.penalty = 0;
   attempt.result.status =
       attempt.end == PhaseEnd::kDiverged ? QpStatus::kUnbounded : QpStatus::kIterationLimit;
   return attempt.result;

@@ -31,6 +31,7 @@ struct SolveAs {
   FormFind net = FormFind::kNever;
   bool expect_slip = false;
   std::array<double, 2> shorter{0, 0};  // unit frame
+  double first_penalty = QpOptions{}.first_penalty;  // of the unmoved net's QP (a hint)
 };
 
 // What the statics of every pair share: the knots' ropes and contacts, read once.
@@ -103,7 +104,11 @@ class NetStatics {
 
     for (int i = 0; i < 2; ++i) out.sling_length[i] = (lift - pair.anchors[i].position).norm();
     if (as.net == FormFind::kNever) {
-      const CableSolution s = solve_cable_statics(cn, 1e-9, as.expect_slip);
+      QpOptions qp;
+      qp.expect_infeasible = as.expect_slip;
+      qp.first_penalty = as.first_penalty;
+      const CableSolution s = solve_cable_statics(cn, qp);
+      out.qp_penalty = s.penalty;
       fill_tensions(s, pieces, out);
       out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
       out.max_residual = std::max(s.max_residual, hook_residual);
