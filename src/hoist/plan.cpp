@@ -199,26 +199,37 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
 
 // At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
 // holds may hold once the whole net slides: the `budget` closest to balance are slid, and take
-// the slid shape's figures where it holds. Returns how many were slid; `held` counts those.
+// the slid shape's figures where it holds. They go in two rounds: the closest `kFirstSlides`,
+// and the rest only if one of those held — pairs this close in residual are neighbours on the
+// same edges, and where the first did not hold none did (docs/design-notes.md). Returns how many
+// were slid; `held` counts those that hold.
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                   double weight, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
+  constexpr size_t kFirstSlides = 2;
   std::vector<size_t> unheld;
   for (size_t i = 0; i < pairs.size(); ++i)
     if (!solved[i].feasible) unheld.push_back(i);
   std::stable_sort(unheld.begin(), unheld.end(),
                    [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
   if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
-  std::vector<const AnchorPair*> leaders;
-  for (size_t i : unheld) leaders.push_back(pairs[i]);
-  std::vector<double> unused_ms;
-  const std::vector<PairStatics> slid =
-      solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
-  for (size_t k = 0; k < unheld.size(); ++k)
-    if (slid[k].feasible) {
-      solved[unheld[k]] = slid[k];
-      ++held;
-    }
-  return static_cast<int>(unheld.size());
+  int slid_count = 0;
+  for (size_t from = 0; from < unheld.size();) {
+    const size_t to = from == 0 ? std::min(kFirstSlides, unheld.size()) : unheld.size();
+    std::vector<const AnchorPair*> leaders;
+    for (size_t k = from; k < to; ++k) leaders.push_back(pairs[unheld[k]]);
+    std::vector<double> unused_ms;
+    const std::vector<PairStatics> slid = solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
+    const int held_before = held;
+    for (size_t k = from; k < to; ++k)
+      if (slid[k - from].feasible) {
+        solved[unheld[k]] = slid[k - from];
+        ++held;
+      }
+    slid_count += static_cast<int>(to - from);
+    if (held == held_before) break;
+    from = to;
+  }
+  return slid_count;
 }
 
 // The hook's offset from the plumb line through `cog`, along the horizontal from anchor 2 to
@@ -320,7 +331,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
       return s.feasible && rank_of(s, model, area, *material, opt).safe;
     });
     // A net whose slides have not held at one height seldom holds slid at another.
-    const bool slides_hold = st.slid_held > 0 || st.slid_pairs < opt.slid_pairs;
+    const bool slides_hold = st.slid_held > 0 || st.slid_pairs == 0;
     if (opt.form_finding && !any_safe && slides_hold)
       st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.threads, solved, st.slid_held);
     // In list order, whatever the thread count: the same plan every time.
