@@ -108,6 +108,18 @@ void take_if_closer(PairStatics& unmoved, PairStatics&& lifted) {
   if (lifted.on_found_form && (lifted.feasible || lifted.max_residual < unmoved.max_residual)) unmoved = std::move(lifted);
 }
 
+// The indices of the (at most `budget`) pairs that do not hold, closest to balance first (ties:
+// list order).
+std::vector<size_t> closest_unheld(const std::vector<PairStatics>& solved, int budget) {
+  std::vector<size_t> unheld;
+  for (size_t i = 0; i < solved.size(); ++i)
+    if (!solved[i].feasible) unheld.push_back(i);
+  std::stable_sort(unheld.begin(), unheld.end(),
+                   [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
+  if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
+  return unheld;
+}
+
 // The unheld pairs closest to balance (by the unmoved net's residual) are lifted, at most
 // `budget`: their loaded shape is found and taken where it comes closer to balance. A form costs
 // 5–300 ms and seldom holds: with every unheld pair of the 13 bench rows lifted (1844 forms), 7
@@ -115,12 +127,7 @@ void take_if_closer(PairStatics& unmoved, PairStatics&& lifted) {
 // form's time is added to its pair's (`ms`). Returns how many were lifted.
 int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                  double weight, int budget, int threads, std::vector<PairStatics>& solved, std::vector<double>& ms) {
-  std::vector<size_t> unheld;
-  for (size_t i = 0; i < pairs.size(); ++i)
-    if (!solved[i].feasible) unheld.push_back(i);
-  std::stable_sort(unheld.begin(), unheld.end(),
-                   [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
-  if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
+  const std::vector<size_t> unheld = closest_unheld(solved, budget);
   std::vector<const AnchorPair*> leaders;
   for (size_t i : unheld) leaders.push_back(pairs[i]);
   std::vector<double> took;
@@ -206,12 +213,7 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                   double weight, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
   constexpr size_t kFirstSlides = 2;
-  std::vector<size_t> unheld;
-  for (size_t i = 0; i < pairs.size(); ++i)
-    if (!solved[i].feasible) unheld.push_back(i);
-  std::stable_sort(unheld.begin(), unheld.end(),
-                   [&](size_t a, size_t b) { return solved[a].max_residual < solved[b].max_residual; });
-  if (static_cast<int>(unheld.size()) > budget) unheld.resize(std::max(0, budget));
+  const std::vector<size_t> unheld = closest_unheld(solved, budget);
   int slid_count = 0;
   for (size_t from = 0; from < unheld.size();) {
     const size_t to = from == 0 ? std::min(kFirstSlides, unheld.size()) : unheld.size();

@@ -473,14 +473,26 @@ double glpk_least_residual(const SparseQp& p) {
   return s.objective;
 }
 
-TEST(SolveQp, InfeasibilityAgreesWithTheSimplexMethod) {
-  // Random right-hand sides: some reachable with x ≥ 0, some not. GLPK decides which.
+// Random problems with random right-hand sides: some reachable with x ≥ 0, some not.
+std::vector<SparseQp> reachable_or_not() {
   Rng rng(5);
-  int infeasible = 0;
+  std::vector<SparseQp> out;
   for (int trial = 0; trial < 40; ++trial) {
     const int m = 4 + trial % 7, n = m + 2 + trial % 5;
     SparseQp p = random_feasible(m, n, 100 + trial);
     for (int i = 0; i < m; ++i) p.b[i] = rng.uniform(-10, 30);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+TEST(SolveQp, InfeasibilityAgreesWithTheSimplexMethod) {
+  // GLPK decides which are reachable.
+  const std::vector<SparseQp> problems = reachable_or_not();
+  int infeasible = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const SparseQp& p = problems[trial];
+    const int m = static_cast<int>(p.A.rows());
     const double least = glpk_least_residual(p) / std::max(1.0, p.b.lpNorm<Eigen::Infinity>());
     if (least > 1e-9 && least < 1e-5) continue;  // too close to the tolerance to call
     const QpResult r = solve_qp(p);
@@ -500,12 +512,10 @@ TEST(SolveQp, InfeasibilityAgreesWithTheSimplexMethod) {
 // (the same random right-hand sides as above), the status, x and its residual are bitwise those
 // of the usual order.
 TEST(SolveQp, ExpectingInfeasibilityChangesNoResult) {
-  Rng rng(5);
+  const std::vector<SparseQp> problems = reachable_or_not();
   int slipped = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const int m = 4 + trial % 7, n = m + 2 + trial % 5;
-    SparseQp p = random_feasible(m, n, 100 + trial);
-    for (int i = 0; i < m; ++i) p.b[i] = rng.uniform(-10, 30);
+    const SparseQp& p = problems[trial];
     QpOptions expecting;
     expecting.expect_infeasible = true;
     const QpResult usual = solve_qp(p), hinted = solve_qp(p, expecting);
