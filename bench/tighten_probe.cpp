@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   crossings(*r.net, "selected");
   crossings(t.graph, "tightened");
   for (int k = 0; k < t.graph.num_nodes(); ++k) {
-    const KnotForces kf = knot_forces(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, t.stats.knot_size, t.stats.min_edge_length);
+    const KnotForces kf = knot_forces(t.graph, inc[k], k, dist, to.rope_radius + 1e-3, to.rope_radius, t.stats.knot_size, t.stats.min_edge_length);
     const double res = tied_balance(kf, to.friction, to.tension_ratio).residual;
     const auto q = dist.query(t.graph.nodes[k]);
     // The stage's own rule: touching knots are judged as one bunch.

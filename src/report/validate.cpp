@@ -271,7 +271,7 @@ void check_balance(Context& c) {
     const TriangleTree::Closest cl = c.tree->closest_point(c.graph.nodes[n]);
     const double d = std::sqrt(cl.squared_distance);
     knot.normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
-    knot.in_contact = d <= contact;
+    knot.in_contact = d <= contact + kKnotThicknessRadii * c.result.clearance_unit;  // as knot_forces reads it
     for (const HalfEdgeRef& h : c.incident[n]) {  // the knot's body, as the tightening reads it
       const RopeEdge& e = c.graph.edges[h.edge];
       const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);

@@ -112,7 +112,9 @@ class KnotRelaxer {
     }
   };
 
-  KnotForces forces(int k) const { return knot_forces(net_, incident_[k], k, dist_, contact_, knot_size_, min_edge_); }
+  KnotForces forces(int k) const {
+    return knot_forces(net_, incident_[k], k, dist_, contact_, opt_.rope_radius, knot_size_, min_edge_);
+  }
   double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
 
   // Moves knot k out of imbalance: first along what is left of its ropes' pull once the
@@ -489,7 +491,8 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
 }  // namespace
 
 KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                       const SurfaceDistance& distance, double contact, double reach, double min_edge) {
+                       const SurfaceDistance& distance, double contact, double rope_radius, double reach,
+                       double min_edge) {
   KnotForces k;
   for (const HalfEdgeRef& h : incident) {
     const Vec3 u = halfedge_direction(graph, h, reach);
@@ -497,7 +500,7 @@ KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& i
     if (min_edge > 0 && polyline_length(graph.edges[h.edge].polyline) <= kTouchBand * min_edge) k.touching.push_back(u);
   }
   const SurfaceDistance::Query q = distance.query(graph.nodes[knot]);
-  k.in_contact = q.signed_distance <= contact;
+  k.in_contact = q.signed_distance <= contact + kKnotThicknessRadii * rope_radius;
   k.normal = offset_normal(q, graph.nodes[knot]);
   // The knot's body rests where its ropes touch the surface within half its size.
   for (const HalfEdgeRef& h : incident) {

@@ -233,7 +233,10 @@ TEST(Tighten, BalancedNetsPassValidate) {
                                            // A rope 1/20 of the mesh's triangles (the clearance floor):
                                            testing::mesh_path("alligator.obj"),
                                            // Loops round the inside of its holes left out by the network stage:
-                                           testing::mesh_path("3holes.off")};
+                                           testing::mesh_path("3holes.off"),
+                                           // A knot that bears on the object with its thickness (a rope's
+                                           // radius beyond a rope's centre line), judged alike by validate:
+                                           testing::mesh_path("bunny.off")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;

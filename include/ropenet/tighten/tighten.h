@@ -92,10 +92,16 @@ constexpr double kBundleAngle = 0.05;
 /// An edge at most this many times min_edge_length long counts as two knots touching.
 constexpr double kTouchBand = 1.25;
 
+/// A knot is two strands thick where a rope is one: its centre bears on the surface up to
+/// this many rope radii farther out than a rope's centre line does.
+constexpr double kKnotThicknessRadii = 1;
+
 /// The forces at a knot: its ropes' unit directions read at arc length `reach` (its size),
 /// the directions of the knots it touches (edges no longer than kTouchBand × `min_edge`), and
-/// its contact with the surface (within `contact`). `incident` = incident_halfedges(graph)[knot].
+/// its contact with the surface (its centre within `contact` + kKnotThicknessRadii × `rope_radius`,
+/// its body where its ropes come within `contact`). `incident` = incident_halfedges(graph)[knot].
 KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
-                       const class SurfaceDistance& distance, double contact, double reach, double min_edge);
+                       const class SurfaceDistance& distance, double contact, double rope_radius, double reach,
+                       double min_edge);
 
 }  // namespace ropenet
