@@ -47,11 +47,15 @@ struct Rank {
   double score = 1e300;
 };
 
+// Every edge's stress under the material's limit.
+bool is_safe(const PairStatics& s, double area, const MaterialSpec& material) {
+  return max_of(s.edge_max_tension) / area <= material.stress_limit_pa;
+}
+
 Rank rank_of(const PairStatics& s, const NetStatics& model, double area, const MaterialSpec& material,
              const HoistOptions& opt) {
-  const double worst = max_of(s.edge_max_tension) / area;
-  const bool safe = worst <= material.stress_limit_pa;
-  return {safe, safe ? stress_sum(s, model, area, opt.meters_per_unit) : worst};
+  const bool safe = is_safe(s, area, material);
+  return {safe, safe ? stress_sum(s, model, area, opt.meters_per_unit) : max_of(s.edge_max_tension) / area};
 }
 
 // Indices into a list of `count`: all of them, or `budget` evenly spread (deterministic).
@@ -254,20 +258,20 @@ bool level_hook(const NetStatics& model, const AnchorPair& pair, const Vec3& lif
   constexpr double kLevel = 1e-3;  // unit frame: the hook this near the plumb line is on it
   double f0 = hook_offset(chosen, cog, up);
   if (std::abs(f0) <= kLevel) return false;
-  double slope = 0;  // d offset / d δ, from the geometry
+  double slope = 0;  // the cut δ per unit of hook offset, from the geometry: Σ cos α
   for (int i = 0; i < 2; ++i) {
     const Vec3 sling = (chosen.loaded_hook - chosen.loaded_anchors[i]).normalized();
     slope += std::sqrt(std::max(0.0, 1 - sling.dot(up) * sling.dot(up)));
   }
   double d0 = 0, d1 = -f0 * slope;
-  const bool was_safe = max_of(chosen.edge_max_tension) / area <= material.stress_limit_pa;
+  const bool was_safe = is_safe(chosen, area, material);
   for (int k = 0; k < kLevelSolves; ++k) {
     const std::array<double, 2> shorter = {std::max(d1, 0.0), std::max(-d1, 0.0)};
     PairStatics s = model.solve(pair, lift, up, weight, {net, false, shorter});
     if (!s.on_found_form || !s.feasible) return false;
     const double f1 = hook_offset(s, cog, up);
     if (std::abs(f1) <= kLevel) {
-      if (was_safe && max_of(s.edge_max_tension) / area > material.stress_limit_pa) return false;
+      if (was_safe && !is_safe(s, area, material)) return false;
       chosen = std::move(s);
       return true;
     }
@@ -360,7 +364,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     const double tilt = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
     const FormFind net = best.statics.slid ? FormFind::kSlide : FormFind::kLifted;
     if (level_hook(model, *best.pair, result.plan.lift_point, up, weight, cog, area, *material, net, best.statics)) {
-      best.safe = max_of(best.statics.edge_max_tension) / area <= material->stress_limit_pa;
+      best.safe = is_safe(best.statics, area, *material);
       fill_plan(result.plan, best, *material, opt);
       result.plan.unleveled_tilt_deg = tilt;
     }
