@@ -295,10 +295,24 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
   const auto start = std::chrono::steady_clock::now();
   bool ran = false;
   for (int round = 1; round <= options.reinforcement_rounds && result.hoist && !result.hoist->valid; ++round) {
-    const std::vector<Vec3> through = overloaded_midpoints(result);
+    std::vector<Vec3> through = overloaded_midpoints(result);
+    const bool none_held = result.hoist_stats->feasible_pairs == 0;
+    if (through.empty() && none_held) {
+      // No pair holds, so no edge is overloaded: the net itself is short of anchors (all on one
+      // side of the plumb line, or none where the slings can reach). A loop over the top of the
+      // object crosses the plumb line's vertical planes on both sides (docs/design-notes.md,
+      // "Reinforcing a net no pair can hold").
+      if (const std::optional<Vec3> top =
+              top_on_plumb_line(result.intake.surface, result.intake.center_of_gravity, result.intake.up)) {
+        through.push_back(*top);
+        if (progress) progress->note("reinforcement: no anchor pair holds the net: a loop over the top of the object");
+      }
+    }
     if (through.empty()) {
       if (progress)
-        progress->note("reinforcement: no edge is over the limit (no anchor pair holds the net): nothing to reinforce");
+        progress->note(none_held ? "reinforcement: no anchor pair holds the net and the plumb line misses the object: "
+                                   "nothing to reinforce"
+                                 : "reinforcement: no edge is over the limit: nothing to reinforce");
       break;
     }
     if (!ran && progress) progress->stage_begin("reinforce");
@@ -320,14 +334,19 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
                        std::to_string(round - 1) + " is kept");
       break;
     }
-    // A round is kept only if its plan is safe or less overloaded than the one before.
-    const bool better = next.hoist->valid || (next.hoist_stats->feasible_pairs > 0 &&
-                                              next.hoist->max_stress_pa < result.hoist->max_stress_pa);
+    // A round is kept only if its plan is safe or less overloaded than the one before (any
+    // plan that holds is better than none).
+    const bool better = next.hoist->valid ||
+                        (next.hoist_stats->feasible_pairs > 0 &&
+                         (none_held || next.hoist->max_stress_pa < result.hoist->max_stress_pa));
     if (!better) {
+      const std::string reached =
+          next.hoist_stats->feasible_pairs == 0
+              ? "no anchor pair holds its net either"
+              : "max stress " + std::to_string(next.hoist_stats->max_stress_ratio).substr(0, 5) +
+                    " of the limit, no better than " + std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5);
       if (progress)
-        progress->note("reinforcement round " + std::to_string(round) + ": max stress " +
-                       std::to_string(next.hoist_stats->max_stress_ratio).substr(0, 5) + " of the limit, no better than " +
-                       std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5) + "; the net of round " +
+        progress->note("reinforcement round " + std::to_string(round) + ": " + reached + "; the net of round " +
                        std::to_string(round - 1) + " is kept");
       break;
     }

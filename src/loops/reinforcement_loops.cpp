@@ -92,12 +92,14 @@ class LoopSearch {
     }
   }
 
-  // The vertex nearest p.
+  // The vertex nearest p that a loop may pass (no loop could close at an avoided one: every
+  // step into it is refused).
   int nearest_vertex(const Vec3& p) const {
-    int best = 0;
-    for (int v = 1; v < mesh_.num_vertices(); ++v)
-      if ((mesh_.vertex(v) - p).squaredNorm() < (mesh_.vertex(best) - p).squaredNorm()) best = v;
-    return best;
+    int best = -1;
+    for (int v = 0; v < mesh_.num_vertices(); ++v)
+      if (!avoided(v) && (best < 0 || (mesh_.vertex(v) - p).squaredNorm() < (mesh_.vertex(best) - p).squaredNorm()))
+        best = v;
+    return std::max(best, 0);
   }
 
   // The vertices of the least-c_α loop from vertex v heading along direction k, or empty.
@@ -172,6 +174,8 @@ class LoopSearch {
   const std::vector<VertexField> fields_;
   const std::vector<std::vector<int>> neighbours_;
   std::vector<bool> avoid_;
+
+  bool avoided(int v) const { return !avoid_.empty() && avoid_[v]; }
 };
 
 // The share of the curve's length that lies within `distance` of one of the loops.
@@ -256,7 +260,7 @@ ReinforcementLoops reinforcement_loops(const TriMesh& mesh, const CrossField& fi
     if (!crosses) result.loops.push_back(std::move(c));
   }
   result.notes.push_back("reinforcement: " + std::to_string(result.loops.size()) + " loop(s) from " +
-                         std::to_string(through.size()) + " overloaded edge(s)");
+                         std::to_string(through.size()) + " point(s)");
   return result;
 }
 

@@ -236,6 +236,29 @@ TEST(HoistPlan, EveryCandidatePairMeetsTheRiggingRules) {
   }
 }
 
+// Where a net has no anchors on one side, reinforcement lays a loop over the object's top above
+// its centre of gravity: on a sphere that is its pole; through a ring's hole the plumb line
+// meets nothing.
+TEST(HoistPlan, TheTopOverTheCentreOfGravityIsWhereThePlumbLineEnters) {
+  const TriMesh sphere = make_shape("sphere");
+  Vec3 centre = Vec3::Zero();
+  for (int v = 0; v < sphere.num_vertices(); ++v) centre += sphere.vertex(v);
+  centre /= sphere.num_vertices();
+  double radius = 0;
+  for (int v = 0; v < sphere.num_vertices(); ++v) radius = std::max(radius, (sphere.vertex(v) - centre).norm());
+  const Vec3 up = Vec3(1, 2, 3).normalized();
+  const std::optional<Vec3> top = top_on_plumb_line(sphere, centre, up);
+  ASSERT_TRUE(top.has_value());
+  EXPECT_NEAR((*top - centre).normalized().dot(up), 1.0, 1e-9);       // on the plumb line, above
+  EXPECT_NEAR((*top - centre).norm(), radius, 0.01 * radius);         // on the surface
+
+  const TriMesh torus = make_shape("torus");
+  Vec3 hole = Vec3::Zero();
+  for (int v = 0; v < torus.num_vertices(); ++v) hole += torus.vertex(v);
+  hole /= torus.num_vertices();
+  EXPECT_FALSE(top_on_plumb_line(torus, hole, Vec3::UnitZ()).has_value());
+}
+
 // The objects whose nets get a plan today (docs/benchmarks.md lists the others and why not),
 // at 100 kg on the default 10 mm nylon.
 TEST(HoistPlan, PlansOnBalancedNetsHoldAndPassValidate) {

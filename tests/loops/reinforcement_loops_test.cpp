@@ -78,6 +78,23 @@ TEST(ReinforcementLoops, ALoopAlongAKeyLoopIsNotAddedAndTheSearchIsDeterministic
   }
 }
 
+// Loops keep off the field's singularities, so one could never close at a singular vertex: a
+// point there starts its loop from the nearest vertex a loop may pass.
+TEST(ReinforcementLoops, APointAtASingularityStillGetsALoop) {
+  const CapsuleField& c = capsule();
+  const TriMesh& mesh = c.run.intake.surface;
+  int singular = -1;
+  for (const Singularity& s : c.run.field->singularities)
+    if (s.vertex >= 0) singular = s.vertex;
+  ASSERT_GE(singular, 0) << "a capsule (genus 0) has singularities";
+  const Vec3 p = mesh.vertex(singular);
+  const ReinforcementLoops r = reinforcement_loops(mesh, *c.run.field, c.run.loops->loops, {p});
+  ASSERT_EQ(r.loops.size(), 1u) << (r.notes.empty() ? "" : r.notes.front());
+  double nearest = INFINITY;
+  for (const Vec3& q : r.loops[0].curve.points) nearest = std::min(nearest, (q - p).norm());
+  EXPECT_LT(nearest, 3 * mean_edge_length(mesh));
+}
+
 // c_α (Campen et al. 2012) grows with misalignment: a loop along the field costs about its
 // length, the same loop measured with α = 1 costs exactly its length.
 TEST(ReinforcementLoops, AlignmentCostIsTheLengthAtAlphaOne) {

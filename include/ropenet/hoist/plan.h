@@ -3,6 +3,7 @@
 // material's limit with the least Σ stress × length.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,12 @@ struct PairStatics {
 /// Solves the statics of `net` lifted at `pair` from `lift_point` (unit frame).
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options);
+
+/// Where the plumb line through the centre of gravity enters the object from above: the top of
+/// the object over its centre of gravity. A net with no rope there may have no anchors on one
+/// side of the plumb line; a loop through this point crosses it on both. None if the line
+/// misses the object (a ring lifted through its hole).
+std::optional<Vec3> top_on_plumb_line(const TriMesh& surface, const Vec3& center_of_gravity, const Vec3& up);
 
 /// Plans the hoist of `net` on `surface` (unit frame). Throws UsageError for an unknown material.
 HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3& center_of_gravity, const Vec3& up,
