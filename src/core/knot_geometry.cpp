@@ -88,7 +88,7 @@ std::pair<Vec3, Vec3> tangent_frame(const Vec3& n) {
 // True if the directions, taken in this order and projected to the plane of the unit normal
 // n, turn once round counter-clockwise; directions within `tie_angle` of each other may be
 // taken in either order. False if one has no tangential part.
-bool turns_once(const std::vector<Vec3>& directions, const Vec3& n, double tie_angle) {
+bool projections_turn_once(const std::vector<Vec3>& directions, const Vec3& n, double tie_angle) {
   const auto [x, y] = tangent_frame(n);
   std::vector<double> angle;
   for (const Vec3& d : directions) {
@@ -106,6 +106,32 @@ bool turns_once(const std::vector<Vec3>& directions, const Vec3& n, double tie_a
     turn += step;
   }
   return std::abs(turn - 2 * M_PI) < 1e-6;
+}
+
+// A rope that leaves its knot rising at least this much more steeply (in n · u) than every
+// other rope there passes over them in the air: at the knot's edge, about three rope
+// diameters out (the knot size is 6 r), it is a rope's diameter above them.
+constexpr double kOverRise = 1.0 / 3;
+
+// The layout rule on directions: they turn once round in this order, or one of them rises
+// over all the others (kOverRise) and the others do. A rope leaving into the air, to a spout
+// or across a hollow, leaves the top of the knot's body in its place in the tie and may then
+// cross over its neighbours without touching them, so where its projection falls among
+// theirs says nothing about the tie (docs/design-notes.md, "A rope that leaves into the air").
+bool turns_once(const std::vector<Vec3>& directions, const Vec3& n, double tie_angle) {
+  if (projections_turn_once(directions, n, tie_angle)) return true;
+  for (size_t i = 0; i < directions.size(); ++i) {
+    const double rise = directions[i].normalized().dot(n);
+    bool over_all = true;
+    std::vector<Vec3> others;
+    for (size_t j = 0; j < directions.size(); ++j) {
+      if (j == i) continue;
+      over_all = over_all && rise - directions[j].normalized().dot(n) >= kOverRise;
+      others.push_back(directions[j]);
+    }
+    if (over_all && projections_turn_once(others, n, tie_angle)) return true;
+  }
+  return false;
 }
 
 bool touching(const RopeGraph& graph, int edge, double touch_length) {

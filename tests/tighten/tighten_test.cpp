@@ -236,7 +236,9 @@ TEST(Tighten, BalancedNetsPassValidate) {
                                            testing::mesh_path("3holes.off"),
                                            // A knot that bears on the object with its thickness (a rope's
                                            // radius beyond a rope's centre line), judged alike by validate:
-                                           testing::mesh_path("bunny.off")};
+                                           testing::mesh_path("bunny.off"),
+                                           // Ropes that leave into the air over their neighbours:
+                                           testing::mesh_path("fertility.off")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;
