@@ -8,9 +8,11 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/loops/reinforcement_loops.h"
+#include "ropenet/network/tie_in_loop.h"
 #include "ropenet/tighten/net_metrics.h"
 
 namespace ropenet {
@@ -285,6 +287,53 @@ void tell_net_facts(const RunResult& r, Progress* progress) {
   if (r.hoist) progress->fact("hoist_valid", r.hoist->valid ? "yes" : "no");
 }
 
+// A reinforced round is kept only if its plan is safe or less overloaded than the one before
+// (any plan that holds is better than none).
+bool plans_better(const RunResult& next, const RunResult& before, bool none_held_before) {
+  return next.hoist->valid || (next.hoist_stats->feasible_pairs > 0 &&
+                               (none_held_before || next.hoist->max_stress_pa < before.hoist->max_stress_pa));
+}
+
+// Paper §5.2: the loops join the key loops and the net is made again around them (field,
+// curves, selection, tightening, plan). Throws NoNetError where that net cannot be made or
+// tightened.
+std::optional<RunResult> remade_around(const RawMesh& input, const RunOptions& options, Progress* progress,
+                                       const RunResult& result, const std::vector<KeyLoop>& loops) {
+  RunResult next = result;
+  next.loops->loops.insert(next.loops->loops.end(), loops.begin(), loops.end());
+  for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
+    stage_body(stage, input, options, progress, next);
+  return next;
+}
+
+// The loops tied into the tightened net as it stands, a knot wherever one crosses a rope
+// (docs/design-notes.md, "Tying a loop into the net"); the net is tightened and planned again.
+// None if no loop can be tied in; throws NoNetError where the net does not tighten.
+std::optional<RunResult> tied_into_net(const RawMesh& input, const RunOptions& options, Progress* progress,
+                                       const RunResult& result, const std::vector<KeyLoop>& loops) {
+  const SurfaceDistance distance(result.intake.surface);
+  TieInOptions tie;
+  tie.clearance = rope_clearance_unit(result.intake, options);
+  tie.min_gap = kKnotSizeRadii * tie.clearance;
+  tie.max_rise = tie.min_gap;
+  RunResult next = result;
+  int tied = 0;
+  for (size_t i = 0; i < loops.size(); ++i) {
+    const TieInResult t = tie_in_loop(distance, *next.net, loops[i].curve, tie);
+    if (!t.net) {
+      if (progress) progress->note("loop " + std::to_string(i) + " not tied in: " + t.why_not);
+      continue;
+    }
+    if (progress) progress->note("loop " + std::to_string(i) + " tied in at " + std::to_string(t.crossings) + " knots");
+    next.net = *t.net;
+    next.loops->loops.push_back(loops[i]);
+    ++tied;
+  }
+  if (tied == 0) return std::nullopt;
+  for (Stage stage : {Stage::kTighten, Stage::kHoist}) stage_body(stage, input, options, progress, next);
+  return next;
+}
+
 // Paper §5.2, loop reinforcement: while no plan keeps every rope under the limit, closed
 // field-aligned loops through the overloaded edges become key loops and the net is made again
 // (field, curves, selection, tightening, hoist plan). A round that finds no loop, cannot make
@@ -322,36 +371,41 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
     if (progress)
       for (const std::string& note : added.notes) progress->note(note);
     if (added.loops.empty()) break;
-    RunResult next = result;
-    next.loops->loops.insert(next.loops->loops.end(), added.loops.begin(), added.loops.end());
+    const std::string label = "reinforcement round " + std::to_string(round) + ": ";
     RoundProgress round_progress(progress);
-    try {
-      for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
-        stage_body(stage, input, options, &round_progress, next);
-    } catch (const NoNetError& e) {
-      if (progress)
-        progress->note("reinforcement round " + std::to_string(round) + ": " + e.what() + "; the net of round " +
-                       std::to_string(round - 1) + " is kept");
+    std::optional<RunResult> next;
+    std::string why_not;  // of the last way tried
+    // The paper's way first: the net made again around the new key loops. Where that net does
+    // not tighten or plans no better, the loops are tied into the net as it stands.
+    bool tied_in = false;
+    for (int way = 0; way < 2 && !next; ++way) {
+      try {
+        std::optional<RunResult> tried = way == 0 ? remade_around(input, options, &round_progress, result, added.loops)
+                                                  : tied_into_net(input, options, &round_progress, result, added.loops);
+        if (!tried) continue;
+        if (plans_better(*tried, result, none_held)) {
+          next = std::move(tried);
+          tied_in = way == 1;
+        } else {
+          why_not = tried->hoist_stats->feasible_pairs == 0
+                        ? "no anchor pair holds its net either"
+                        : "max stress " + std::to_string(tried->hoist_stats->max_stress_ratio).substr(0, 5) +
+                              " of the limit, no better than " +
+                              std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5);
+        }
+      } catch (const NoNetError& e) {
+        why_not = e.what();
+      }
+      if (!next && progress)
+        progress->note(label + (way == 0 ? "made again: " : "tied in: ") + why_not);
+    }
+    if (!next) {
+      if (progress) progress->note(label + "the net of round " + std::to_string(round - 1) + " is kept");
       break;
     }
-    // A round is kept only if its plan is safe or less overloaded than the one before (any
-    // plan that holds is better than none).
-    const bool better = next.hoist->valid ||
-                        (next.hoist_stats->feasible_pairs > 0 &&
-                         (none_held || next.hoist->max_stress_pa < result.hoist->max_stress_pa));
-    if (!better) {
-      const std::string reached =
-          next.hoist_stats->feasible_pairs == 0
-              ? "no anchor pair holds its net either"
-              : "max stress " + std::to_string(next.hoist_stats->max_stress_ratio).substr(0, 5) +
-                    " of the limit, no better than " + std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5);
-      if (progress)
-        progress->note("reinforcement round " + std::to_string(round) + ": " + reached + "; the net of round " +
-                       std::to_string(round - 1) + " is kept");
-      break;
-    }
-    next.hoist->reinforcement_rounds = round;
-    result = std::move(next);
+    next->hoist->reinforcement_rounds = round;
+    next->hoist->reinforcement_tied_in = result.hoist->reinforcement_tied_in + (tied_in ? 1 : 0);
+    result = std::move(*next);
     if (progress) progress->fact("reinforcement_rounds", round);
   }
   if (!ran) return;

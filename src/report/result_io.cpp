@@ -126,7 +126,8 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
             {"yield_pa", h.material.yield_pa}}},
           {"max_stress_pa", h.max_stress_pa},
           {"valid", h.valid},
-          {"reinforcement_rounds", h.reinforcement_rounds}};
+          {"reinforcement_rounds", h.reinforcement_rounds},
+          {"reinforcement_tied_in", h.reinforcement_tied_in}};
   if (h.loaded_shape)
     out["loaded_shape"] = {{"hook", vec(frame.to_model(h.loaded_hook))},
                            {"anchors", {vec(frame.to_model(h.loaded_anchors[0])), vec(frame.to_model(h.loaded_anchors[1]))}},
@@ -498,6 +499,7 @@ HoistPlan read_hoist(const json& h) {
   plan.max_stress_pa = h.at("max_stress_pa").get<double>();
   plan.valid = h.at("valid").get<bool>();
   plan.reinforcement_rounds = h.value("reinforcement_rounds", 0);
+  plan.reinforcement_tied_in = h.value("reinforcement_tied_in", 0);
   if (h.contains("loaded_shape")) {
     const json& l = h.at("loaded_shape");
     plan.loaded_shape = true;

@@ -19,7 +19,7 @@ class KnotRelaxer {
       : dist_(distance), opt_(opt), net_(net), incident_(incident_halfedges(net)) {
     shorten_.clearance = opt.rope_radius;
     shorten_.spacing = spacing;
-    knot_size_ = opt.knot_size > 0 ? opt.knot_size : 6 * opt.rope_radius;
+    knot_size_ = opt.knot_size > 0 ? opt.knot_size : kKnotSizeRadii * opt.rope_radius;
     min_edge_ = opt.min_edge_length > 0 ? opt.min_edge_length : knot_size_;
     contact_ = opt.rope_radius + 1e-3;
     max_step_ = 5 * spacing;

@@ -218,12 +218,14 @@ TightenedModel tightened(const std::string& input) {
   return m;
 }
 
-// The alligator's slings peel its rope off its back: the unmoved net's statics finds pairs that
-// hold, and with the tents form-found it finds more (48 → 53 at 100 kg, measured). (The hammer,
-// used here first, holds all its pairs unmoved once the contact forces are regularised: its
-// unmoved statics had ended on the iteration limit, not on a verdict.)
+// Slings peel a rope off the object: the unmoved net's statics finds pairs that hold, and with
+// the tents form-found it finds more — on the capsule 17 → 18 at 100 kg (measured; the
+// alligator's net went 48 → 53 once, and holds 37 either way since its net changed with the
+// layout rule for ropes rising into the air). (The hammer, used here first, holds all its pairs
+// unmoved once the contact forces are regularised: its unmoved statics had ended on the
+// iteration limit, not on a verdict.)
 TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
-  const TightenedModel model = tightened(testing::mesh_path("alligator.obj"));
+  const TightenedModel model = tightened("shape:capsule");
   ASSERT_TRUE(model.run.net.has_value());
   HoistOptions ho = model.hoist;
   std::array<HoistResult, 2> plans;

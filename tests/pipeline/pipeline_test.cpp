@@ -5,6 +5,9 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/pipeline.h"
+#include "ropenet/report/result_io.h"
+#include "ropenet/report/validate.h"
+#include "support/test_support.h"
 
 namespace ropenet {
 namespace {
@@ -62,6 +65,31 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   bool timed = false;
   for (const StageTiming& t : reinforced.timings) timed |= t.stage == "reinforce";
   EXPECT_TRUE(timed);
+}
+
+// Spot at 100 kg: its net holds on no anchor pair (no edge is overloaded, there is nothing to
+// reinforce through), so the round's loop goes over the top above the centre of gravity. The
+// net made again around it does not tighten; tied into the net as it stands, a knot wherever it
+// crosses a rope, it makes a net that tightens and holds, with a safe plan (docs/design-notes.md,
+// "Tying a loop into the net"). The written result passes validate.
+TEST(Pipeline, ANetNoPairHoldsGetsALoopOverTheTopTiedIn) {
+  RunOptions opt;
+  opt.mass_kg = 100;
+  opt.stop_after = Stage::kHoist;
+  const std::string spot = testing::mesh_path("spot.obj");
+  const RunResult r = run_pipeline(load_input(spot), spot, opt);
+  ASSERT_TRUE(r.hoist.has_value());
+  EXPECT_TRUE(r.hoist->valid);
+  EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
+  EXPECT_EQ(r.hoist->reinforcement_tied_in, 1);
+  EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 1);
+  int loop_edges = 0;
+  for (const RopeEdge& e : r.net->edges) loop_edges += e.kind == EdgeKind::kReinforcement;
+  EXPECT_GE(loop_edges, 2);
+  const std::string dir = testing::scratch_dir("pipeline") + "/tied";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
 }
 
 // A progress that keeps the last value of every fact.

@@ -34,6 +34,9 @@ struct HoistPlan {
   double max_stress_pa = 0;
   bool valid = false;
   int reinforcement_rounds = 0;
+  /// Of those, the rounds whose loops were tied into the net as it stood (a knot where each
+  /// crosses a rope) instead of the net being made again around them.
+  int reinforcement_tied_in = 0;
   /// Where the statics is of the whole net slid into its loaded shape: the hook and the anchors
   /// there. The slings' tensions balance the weight along those; the hook is off the plumb line
   /// by as much as the object will tilt when it hangs.

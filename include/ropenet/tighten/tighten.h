@@ -92,6 +92,9 @@ constexpr double kBundleAngle = 0.05;
 /// An edge at most this many times min_edge_length long counts as two knots touching.
 constexpr double kTouchBand = 1.25;
 
+/// A knot's size, in rope radii: a twisted knot is about six radii across.
+constexpr double kKnotSizeRadii = 6;
+
 /// A knot is two strands thick where a rope is one: its centre bears on the surface up to
 /// this many rope radii farther out than a rope's centre line does.
 constexpr double kKnotThicknessRadii = 1;
