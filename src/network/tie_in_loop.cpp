@@ -194,7 +194,7 @@ TieInResult tie_in_loop(const SurfaceDistance& distance, const RopeGraph& net, c
       if (moved != c.rope_arc) c.rope_arc = moved, c.at = point_at_arc_length(old.polyline, moved);
       arcs.push_back(c.rope_arc);
     }
-    if (arc.back() < 2 * opt.min_gap || crowded(arcs, opt.min_gap)) {
+    if (!here.empty() && (arc.back() < 2 * opt.min_gap || crowded(arcs, opt.min_gap))) {
       result.why_not = "two crossings closer than a knot, or a rope too short for one, on rope " + std::to_string(e);
       return result;
     }
