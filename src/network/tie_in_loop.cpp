@@ -133,6 +133,145 @@ std::vector<double> arcs_of(const Polyline& line) {
   return arc;
 }
 
+// The tied net, built in steps: the ropes split at the crossings, the loop's pieces between
+// them, then every knot's rotation. Each step returns the reason it cannot go on, or "".
+class TiedNet {
+ public:
+  TiedNet(const RopeGraph& net, std::vector<Crossing> crossings, const TieInOptions& opt)
+      : net_(net), crossings_(std::move(crossings)), opt_(opt), first_new_(net.num_nodes()),
+        at_(crossings_.size()), end_of_(net.num_edges()) {
+    out_.nodes = net.nodes;
+  }
+
+  // Each rope cut into pieces at its crossings; a crossing near a knot moves a knot's size
+  // from it along the rope (the loop's ends are drawn to it: the tightening straightens the
+  // detour).
+  std::string split_ropes() {
+    for (int e = 0; e < net_.num_edges(); ++e) {
+      const Polyline& line = net_.edges[e].polyline;
+      const std::vector<double> arc = arcs_of(line);
+      std::vector<int> here;  // crossings on this rope, along it
+      for (size_t i = 0; i < crossings_.size(); ++i)
+        if (crossings_[i].edge == e) here.push_back(static_cast<int>(i));
+      std::sort(here.begin(), here.end(), [&](int a, int b) { return crossings_[a].rope_arc < crossings_[b].rope_arc; });
+      if (!here.empty() && arc.back() < 2 * opt_.min_gap) return "rope " + std::to_string(e) + " is too short for a knot";
+      std::vector<double> arcs;
+      for (int i : here) {
+        Crossing& c = crossings_[i];
+        const double moved = std::clamp(c.rope_arc, opt_.min_gap, arc.back() - opt_.min_gap);
+        if (moved != c.rope_arc) c.rope_arc = moved, c.at = point_at_arc_length(line, moved);
+        arcs.push_back(c.rope_arc);
+      }
+      if (crowded(arcs, opt_.min_gap)) return "two crossings closer than a knot on rope " + std::to_string(e);
+      add_rope_pieces(e, here, arc);
+    }
+    for (size_t i = 0; i < crossings_.size(); ++i) out_.nodes.push_back(crossings_[i].at);
+    return "";
+  }
+
+  // The new knots must stay a knot's size from each other and from every old knot (the loop
+  // may pass a knot on another rope).
+  std::string check_spacing() const {
+    for (size_t i = 0; i < crossings_.size(); ++i) {
+      for (size_t j = 0; j < i; ++j)
+        if ((crossings_[i].at - crossings_[j].at).norm() < opt_.min_gap)
+          return "two of its knots would be closer than a knot's size";
+      for (const Vec3& knot : net_.nodes)
+        if ((crossings_[i].at - knot).norm() < opt_.min_gap)
+          return "one of its knots would be closer than a knot's size to a knot of the net";
+    }
+    return "";
+  }
+
+  // The loop's pieces between its crossings, in order round it.
+  void add_loop_pieces(const Polyline& lifted) {
+    const std::vector<double> arc = arcs_of(lifted);
+    const double length = arc.back();
+    // The last piece runs on past the loop's end: the points twice round, arcs up to 2 × length.
+    Polyline twice = lifted;
+    twice.insert(twice.end(), lifted.begin() + 1, lifted.end());
+    std::vector<double> arc2 = arc;
+    for (size_t i = 1; i < lifted.size(); ++i) arc2.push_back(length + arc[i]);
+    std::vector<int> round(crossings_.size());
+    for (size_t i = 0; i < round.size(); ++i) round[i] = static_cast<int>(i);
+    std::sort(round.begin(), round.end(), [&](int a, int b) { return crossings_[a].loop_arc < crossings_[b].loop_arc; });
+    for (size_t k = 0; k < round.size(); ++k) {
+      const int a = round[k], b = round[(k + 1) % round.size()];
+      const double s0 = crossings_[a].loop_arc;
+      const double s1 = crossings_[b].loop_arc + (k + 1 < round.size() ? 0 : length);
+      const int id = out_.num_edges();
+      out_.edges.push_back({{first_new_ + a, first_new_ + b},
+                            piece_of(twice, arc2, s0, s1, crossings_[a].at, crossings_[b].at), EdgeKind::kReinforcement});
+      at_[a][3] = {id, 0};  // loop out
+      at_[b][2] = {id, 1};  // loop in
+    }
+  }
+
+  // Old knots keep their order, naming the parts of their split ropes. A crossing's ropes go
+  // counter-clockwise about the normal: rope out, the loop's half that leaves to its left,
+  // rope in, the other half.
+  RopeGraph with_rotations() {
+    out_.rotation.resize(out_.nodes.size());
+    for (int k = 0; k < net_.num_nodes(); ++k)
+      for (int i = 0; i < 4; ++i) out_.rotation[k][i] = end_of_[net_.rotation[k][i].edge][net_.rotation[k][i].end];
+    for (size_t i = 0; i < crossings_.size(); ++i) {
+      const std::array<HalfEdgeRef, 4>& h = at_[i];  // rope in, rope out, loop in, loop out
+      const Vec3 rope_out = halfedge_direction(out_, h[1], opt_.min_gap);
+      const Vec3 loop_out = halfedge_direction(out_, h[3], opt_.min_gap);
+      const bool loop_out_left = rope_out.cross(loop_out).dot(crossings_[i].normal) > 0;
+      out_.rotation[first_new_ + i] = loop_out_left ? std::array<HalfEdgeRef, 4>{h[1], h[3], h[0], h[2]}
+                                                     : std::array<HalfEdgeRef, 4>{h[1], h[2], h[0], h[3]};
+    }
+    return std::move(out_);
+  }
+
+ private:
+  void add_rope_pieces(int e, const std::vector<int>& here, const std::vector<double>& arc) {
+    const RopeEdge& old = net_.edges[e];
+    int from = old.ends[0];
+    double from_arc = 0;
+    Vec3 from_at = old.polyline.front();
+    for (size_t k = 0; k <= here.size(); ++k) {
+      const bool last = k == here.size();
+      const int to = last ? old.ends[1] : first_new_ + here[k];
+      const double to_arc = last ? arc.back() : crossings_[here[k]].rope_arc;
+      const Vec3 to_at = last ? old.polyline.back() : crossings_[here[k]].at;
+      const int id = out_.num_edges();
+      out_.edges.push_back({{from, to}, piece_of(old.polyline, arc, from_arc, to_arc, from_at, to_at), old.kind});
+      if (k == 0) end_of_[e][0] = {id, 0};
+      if (last) end_of_[e][1] = {id, 1};
+      if (k > 0) at_[here[k - 1]][1] = {id, 0};  // rope out of the crossing before
+      if (!last) at_[here[k]][0] = {id, 1};      // rope into this crossing
+      from = to, from_arc = to_arc, from_at = to_at;
+    }
+  }
+
+  const RopeGraph& net_;
+  std::vector<Crossing> crossings_;
+  const TieInOptions& opt_;
+  const int first_new_;
+  RopeGraph out_;
+  std::vector<std::array<HalfEdgeRef, 4>> at_;     // per crossing: rope in, rope out, loop in, loop out
+  std::vector<std::array<HalfEdgeRef, 2>> end_of_;  // per old edge: the half-edges for its two ends
+};
+
+// The loop lifted to the rope's clearance, with the normal of each segment's face (it orders
+// the knots); closed (last point = first).
+std::pair<Polyline, std::vector<Vec3>> lifted_loop(const SurfaceDistance& distance, const SurfaceCurve& loop,
+                                                   double clearance) {
+  const TriMesh& mesh = distance.tree().mesh();
+  Polyline lifted;
+  std::vector<Vec3> normals;
+  for (int s = 0; s < loop.num_segments(); ++s) {
+    const Vec3 n = loop.faces[s] >= 0 ? face_normal(mesh, loop.faces[s]) : distance.query(loop.points[s]).normal;
+    normals.push_back(n);
+    lifted.push_back(distance.push_out(loop.points[s] + clearance * n, clearance));
+  }
+  lifted.push_back(lifted.front());
+  normals.push_back(normals.front());
+  return {lifted, normals};
+}
+
 }  // namespace
 
 TieInResult tie_in_loop(const SurfaceDistance& distance, const RopeGraph& net, const SurfaceCurve& loop,
@@ -142,21 +281,9 @@ TieInResult tie_in_loop(const SurfaceDistance& distance, const RopeGraph& net, c
     result.why_not = "not a closed loop, or a net without its rotation";
     return result;
   }
-  // The loop lifted to the rope's clearance; the normal of each segment's face orders the knots.
-  const TriMesh& mesh = distance.tree().mesh();
-  Polyline lifted;
-  std::vector<Vec3> normals;
-  for (int s = 0; s < loop.num_segments(); ++s) {
-    const Vec3 n = loop.faces[s] >= 0 ? face_normal(mesh, loop.faces[s]) : distance.query(loop.points[s]).normal;
-    normals.push_back(n);
-    lifted.push_back(distance.push_out(loop.points[s] + opt.clearance * n, opt.clearance));
-  }
-  lifted.push_back(lifted.front());
-  normals.push_back(normals.front());
-
+  const auto [lifted, normals] = lifted_loop(distance, loop, opt.clearance);
   std::vector<Crossing> crossings = find_crossings(net, lifted, normals, opt.max_rise, result.why_not);
   if (!result.why_not.empty()) return result;
-  result.crossings = static_cast<int>(crossings.size());
   if (crossings.empty()) {
     result.why_not = "the loop crosses no rope of the net";
     return result;
@@ -167,110 +294,12 @@ TieInResult tie_in_loop(const SurfaceDistance& distance, const RopeGraph& net, c
     result.why_not = "the loop only touches ropes of the net";
     return result;
   }
-  const std::vector<double> loop_arc = arcs_of(lifted);
-
-  RopeGraph out;
-  out.nodes = net.nodes;
-  const int first_new = net.num_nodes();
-  out.nodes.resize(first_new + crossings.size());  // placed once the crossings near knots have moved
-  // Per crossing, its four half-edges: rope in (ending at it), rope out, loop in, loop out.
-  std::vector<std::array<HalfEdgeRef, 4>> at(crossings.size());
-  // Per old edge, the new half-edges that stand for its two ends.
-  std::vector<std::array<HalfEdgeRef, 2>> end_of(net.num_edges());
-
-  for (int e = 0; e < net.num_edges(); ++e) {
-    const RopeEdge& old = net.edges[e];
-    const std::vector<double> arc = arcs_of(old.polyline);
-    std::vector<int> here;  // crossings on this edge, along it
-    for (size_t i = 0; i < crossings.size(); ++i)
-      if (crossings[i].edge == e) here.push_back(static_cast<int>(i));
-    std::sort(here.begin(), here.end(), [&](int a, int b) { return crossings[a].rope_arc < crossings[b].rope_arc; });
-    // A crossing near a knot is tied a knot's size from it along the rope: the loop's ends
-    // there are drawn to it (the tightening straightens the detour).
-    std::vector<double> arcs;
-    for (int i : here) {
-      Crossing& c = crossings[i];
-      const double moved = std::clamp(c.rope_arc, opt.min_gap, arc.back() - opt.min_gap);
-      if (moved != c.rope_arc) c.rope_arc = moved, c.at = point_at_arc_length(old.polyline, moved);
-      arcs.push_back(c.rope_arc);
-    }
-    if (!here.empty() && (arc.back() < 2 * opt.min_gap || crowded(arcs, opt.min_gap))) {
-      result.why_not = "two crossings closer than a knot, or a rope too short for one, on rope " + std::to_string(e);
-      return result;
-    }
-    int from = old.ends[0];
-    double from_arc = 0;
-    Vec3 from_at = old.polyline.front();
-    for (size_t k = 0; k <= here.size(); ++k) {
-      const bool last = k == here.size();
-      const int to = last ? old.ends[1] : first_new + here[k];
-      const double to_arc = last ? arc.back() : crossings[here[k]].rope_arc;
-      const Vec3 to_at = last ? old.polyline.back() : crossings[here[k]].at;
-      const int id = out.num_edges();
-      out.edges.push_back({{from, to}, piece_of(old.polyline, arc, from_arc, to_arc, from_at, to_at), old.kind});
-      if (k == 0) end_of[e][0] = {id, 0};
-      if (last) end_of[e][1] = {id, 1};
-      if (k > 0) at[here[k - 1]][1] = {id, 0};  // rope out of the crossing before
-      if (!last) at[here[k]][0] = {id, 1};      // rope into this crossing
-      from = to, from_arc = to_arc, from_at = to_at;
-    }
-  }
-
-  for (size_t i = 0; i < crossings.size(); ++i) out.nodes[first_new + i] = crossings[i].at;
-
-  // The new knots, each now a knot's size along its rope from the old ones, must stay as far
-  // from each other and from every old knot (the loop may pass a knot on another rope).
-  for (size_t i = 0; i < crossings.size(); ++i) {
-    for (size_t j = 0; j < i; ++j)
-      if ((crossings[i].at - crossings[j].at).norm() < opt.min_gap) {
-        result.why_not = "two of its knots would be closer than a knot's size";
-        return result;
-      }
-    for (const Vec3& knot : net.nodes)
-      if ((crossings[i].at - knot).norm() < opt.min_gap) {
-        result.why_not = "one of its knots would be closer than a knot's size to a knot of the net";
-        return result;
-      }
-  }
-
-  // The loop's pieces between its crossings, in order round it.
-  std::vector<int> round(crossings.size());
-  for (size_t i = 0; i < round.size(); ++i) round[i] = static_cast<int>(i);
-  std::sort(round.begin(), round.end(), [&](int a, int b) { return crossings[a].loop_arc < crossings[b].loop_arc; });
-  const double length = loop_arc.back();
-  for (size_t k = 0; k < round.size(); ++k) {
-    const int a = round[k], b = round[(k + 1) % round.size()];
-    const double s0 = crossings[a].loop_arc;
-    const double s1 = k + 1 < round.size() ? crossings[b].loop_arc : crossings[b].loop_arc + length;
-    // Past the loop's end the arc wraps: take the lifted points twice round.
-    Polyline twice = lifted;
-    twice.insert(twice.end(), lifted.begin() + 1, lifted.end());
-    std::vector<double> arc2 = loop_arc;
-    for (size_t i = 1; i < lifted.size(); ++i) arc2.push_back(length + loop_arc[i]);
-    const int id = out.num_edges();
-    out.edges.push_back({{first_new + a, first_new + b}, piece_of(twice, arc2, s0, s1, crossings[a].at, crossings[b].at),
-                         EdgeKind::kReinforcement});
-    at[a][3] = {id, 0};  // loop out
-    at[b][2] = {id, 1};  // loop in
-  }
-
-  out.rotation.resize(out.nodes.size());
-  for (int k = 0; k < net.num_nodes(); ++k)
-    for (int i = 0; i < 4; ++i) {
-      const HalfEdgeRef h = net.rotation[k][i];
-      out.rotation[k][i] = end_of[h.edge][h.end];
-    }
-  // A crossing's ropes counter-clockwise about the normal: rope out, then the loop's half that
-  // leaves to the left of it, rope in, the other half.
-  for (size_t i = 0; i < crossings.size(); ++i) {
-    const int k = first_new + static_cast<int>(i);
-    const Vec3 rope_out = halfedge_direction(out, at[i][1], opt.min_gap);
-    const Vec3 loop_out = halfedge_direction(out, at[i][3], opt.min_gap);
-    const bool loop_out_left = rope_out.cross(loop_out).dot(crossings[i].normal) > 0;
-    out.rotation[k] = loop_out_left ? std::array<HalfEdgeRef, 4>{at[i][1], at[i][3], at[i][0], at[i][2]}
-                                    : std::array<HalfEdgeRef, 4>{at[i][1], at[i][2], at[i][0], at[i][3]};
-  }
-  result.net = std::move(out);
+  TiedNet tied(net, std::move(crossings), opt);
+  result.why_not = tied.split_ropes();
+  if (result.why_not.empty()) result.why_not = tied.check_spacing();
+  if (!result.why_not.empty()) return result;
+  tied.add_loop_pieces(lifted);
+  result.net = tied.with_rotations();
   return result;
 }
 
