@@ -182,6 +182,7 @@ void select_stage(const RunOptions& options, Progress* progress, RunResult& resu
   so.k1 = options.k1;
   so.k2 = options.k2;
   so.seed = options.seed;
+  so.node_limit = options.selection_node_limit;
   SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves, so);
   if (progress) {
     progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +
@@ -301,8 +302,10 @@ std::optional<RunResult> remade_around(const RawMesh& input, const RunOptions& o
                                        const RunResult& result, const std::vector<KeyLoop>& loops) {
   RunResult next = result;
   next.loops->loops.insert(next.loops->loops.end(), loops.begin(), loops.end());
+  RunOptions round_options = options;
+  round_options.selection_node_limit = options.reinforcement_node_limit;
   for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
-    stage_body(stage, input, options, progress, next);
+    stage_body(stage, input, round_options, progress, next);
   return next;
 }
 

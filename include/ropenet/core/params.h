@@ -43,6 +43,11 @@ struct RunOptions {
   long max_input_faces = 5000000;
   /// Rounds of loop reinforcement (paper §5.2) when no plan keeps the ropes under the limit.
   int reinforcement_rounds = 2;
+  /// Branch-and-bound subproblems per solve of the curve selection (a count, not a time, so
+  /// the net does not depend on the machine). Reinforcement rounds make the net again with
+  /// reinforcement_node_limit instead: a round is tried, and kept only if it plans better.
+  long selection_node_limit = 10000;
+  long reinforcement_node_limit = 2000;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)
