@@ -337,36 +337,70 @@ std::optional<RunResult> tied_into_net(const RawMesh& input, const RunOptions& o
   return next;
 }
 
+// The points a round's loops go through: the midpoints of the edges over the limit or, where
+// no pair holds (so none is overloaded: the net itself is short of anchors — all on one side of
+// the plumb line, or none where the slings reach), where the plumb line enters the object from
+// above: a loop over the top crosses the plumb line's vertical planes on both sides
+// (docs/design-notes.md, "Reinforcing a net no pair can hold"). Empty: nothing to reinforce.
+std::vector<Vec3> reinforcement_points(const RunResult& result, Progress* progress) {
+  std::vector<Vec3> through = overloaded_midpoints(result);
+  const bool none_held = result.hoist_stats->feasible_pairs == 0;
+  if (through.empty() && none_held)
+    if (const std::optional<Vec3> top =
+            top_on_plumb_line(result.intake.surface, result.intake.center_of_gravity, result.intake.up)) {
+      through.push_back(*top);
+      if (progress) progress->note("reinforcement: no anchor pair holds the net: a loop over the top of the object");
+    }
+  if (through.empty() && progress)
+    progress->note(none_held ? "reinforcement: no anchor pair holds the net and the plumb line misses the object: "
+                               "nothing to reinforce"
+                             : "reinforcement: no edge is over the limit: nothing to reinforce");
+  return through;
+}
+
+// One round with the loops found: the paper's way first, the net made again around them; where
+// that net cannot be made, does not tighten or plans no better, the loops tied into the net as
+// it stands. The round's result if one way plans better than `result` (`tied_in` says which).
+std::optional<RunResult> reinforced(const RawMesh& input, const RunOptions& options, Progress* progress,
+                                    const RunResult& result, const std::vector<KeyLoop>& loops, int round,
+                                    bool& tied_in) {
+  const std::string label = "reinforcement round " + std::to_string(round) + ": ";
+  const bool none_held = result.hoist_stats->feasible_pairs == 0;
+  RoundProgress round_progress(progress);
+  for (int way = 0; way < 2; ++way) {
+    std::string why_not;
+    try {
+      std::optional<RunResult> tried = way == 0 ? remade_around(input, options, &round_progress, result, loops)
+                                                : tied_into_net(input, options, &round_progress, result, loops);
+      if (!tried) continue;  // no loop could be tied in (each said why)
+      if (plans_better(*tried, result, none_held)) {
+        tied_in = way == 1;
+        return tried;
+      }
+      why_not = tried->hoist_stats->feasible_pairs == 0
+                    ? "no anchor pair holds its net either"
+                    : "max stress " + std::to_string(tried->hoist_stats->max_stress_ratio).substr(0, 5) +
+                          " of the limit, no better than " + std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5);
+    } catch (const NoNetError& e) {
+      why_not = e.what();
+    }
+    if (progress) progress->note(label + (way == 0 ? "made again: " : "tied in: ") + why_not);
+  }
+  if (progress) progress->note(label + "the net of round " + std::to_string(round - 1) + " is kept");
+  return std::nullopt;
+}
+
 // Paper §5.2, loop reinforcement: while no plan keeps every rope under the limit, closed
-// field-aligned loops through the overloaded edges become key loops and the net is made again
-// (field, curves, selection, tightening, hoist plan). A round that finds no loop, cannot make
-// or tighten its net, or whose plan is no less overloaded, ends the reinforcement with the
-// last net kept. Its time is recorded
-// as the pseudo-stage "reinforce".
+// field-aligned loops through the overloaded edges (or over the top, where no pair holds) join
+// the net, made again around them or tied into it (`reinforced`). A round that finds no loop, or
+// whose net plans no better either way, ends the reinforcement with the last net kept. Its time
+// is recorded as the pseudo-stage "reinforce".
 void reinforce(const RawMesh& input, const RunOptions& options, Progress* progress, RunResult& result) {
   const auto start = std::chrono::steady_clock::now();
   bool ran = false;
   for (int round = 1; round <= options.reinforcement_rounds && result.hoist && !result.hoist->valid; ++round) {
-    std::vector<Vec3> through = overloaded_midpoints(result);
-    const bool none_held = result.hoist_stats->feasible_pairs == 0;
-    if (through.empty() && none_held) {
-      // No pair holds, so no edge is overloaded: the net itself is short of anchors (all on one
-      // side of the plumb line, or none where the slings can reach). A loop over the top of the
-      // object crosses the plumb line's vertical planes on both sides (docs/design-notes.md,
-      // "Reinforcing a net no pair can hold").
-      if (const std::optional<Vec3> top =
-              top_on_plumb_line(result.intake.surface, result.intake.center_of_gravity, result.intake.up)) {
-        through.push_back(*top);
-        if (progress) progress->note("reinforcement: no anchor pair holds the net: a loop over the top of the object");
-      }
-    }
-    if (through.empty()) {
-      if (progress)
-        progress->note(none_held ? "reinforcement: no anchor pair holds the net and the plumb line misses the object: "
-                                   "nothing to reinforce"
-                                 : "reinforcement: no edge is over the limit: nothing to reinforce");
-      break;
-    }
+    const std::vector<Vec3> through = reinforcement_points(result, progress);
+    if (through.empty()) break;
     if (!ran && progress) progress->stage_begin("reinforce");
     ran = true;
     const ReinforcementLoops added =
@@ -374,38 +408,9 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
     if (progress)
       for (const std::string& note : added.notes) progress->note(note);
     if (added.loops.empty()) break;
-    const std::string label = "reinforcement round " + std::to_string(round) + ": ";
-    RoundProgress round_progress(progress);
-    std::optional<RunResult> next;
-    std::string why_not;  // of the last way tried
-    // The paper's way first: the net made again around the new key loops. Where that net does
-    // not tighten or plans no better, the loops are tied into the net as it stands.
     bool tied_in = false;
-    for (int way = 0; way < 2 && !next; ++way) {
-      try {
-        std::optional<RunResult> tried = way == 0 ? remade_around(input, options, &round_progress, result, added.loops)
-                                                  : tied_into_net(input, options, &round_progress, result, added.loops);
-        if (!tried) continue;
-        if (plans_better(*tried, result, none_held)) {
-          next = std::move(tried);
-          tied_in = way == 1;
-        } else {
-          why_not = tried->hoist_stats->feasible_pairs == 0
-                        ? "no anchor pair holds its net either"
-                        : "max stress " + std::to_string(tried->hoist_stats->max_stress_ratio).substr(0, 5) +
-                              " of the limit, no better than " +
-                              std::to_string(result.hoist_stats->max_stress_ratio).substr(0, 5);
-        }
-      } catch (const NoNetError& e) {
-        why_not = e.what();
-      }
-      if (!next && progress)
-        progress->note(label + (way == 0 ? "made again: " : "tied in: ") + why_not);
-    }
-    if (!next) {
-      if (progress) progress->note(label + "the net of round " + std::to_string(round - 1) + " is kept");
-      break;
-    }
+    std::optional<RunResult> next = reinforced(input, options, progress, result, added.loops, round, tied_in);
+    if (!next) break;
     next->hoist->reinforcement_rounds = round;
     next->hoist->reinforcement_tied_in = result.hoist->reinforcement_tied_in + (tied_in ? 1 : 0);
     result = std::move(*next);
