@@ -360,21 +360,24 @@ std::vector<Vec3> reinforcement_points(const RunResult& result, Progress* progre
 
 // One round with the loops found: the paper's way first, the net made again around them; where
 // that net cannot be made, does not tighten or plans no better, the loops tied into the net as
-// it stands. The round's result if one way plans better than `result` (`tied_in` says which).
+// it stands. Where no pair holds the net at all, the tie-in goes first: the net lacks anchors,
+// not strength, and a rigger would add the rope to the net he has (and the net made again, a
+// different net, is the slower and the less likely to help: on spot, the bunny and the table it
+// never did). The round's result if one way plans better than `result` (`tied_in` says which).
 std::optional<RunResult> reinforced(const RawMesh& input, const RunOptions& options, Progress* progress,
                                     const RunResult& result, const std::vector<KeyLoop>& loops, int round,
                                     bool& tied_in) {
   const std::string label = "reinforcement round " + std::to_string(round) + ": ";
   const bool none_held = result.hoist_stats->feasible_pairs == 0;
   RoundProgress round_progress(progress);
-  for (int way = 0; way < 2; ++way) {
+  for (const bool tie : none_held ? std::array<bool, 2>{true, false} : std::array<bool, 2>{false, true}) {
     std::string why_not;
     try {
-      std::optional<RunResult> tried = way == 0 ? remade_around(input, options, &round_progress, result, loops)
-                                                : tied_into_net(input, options, &round_progress, result, loops);
+      std::optional<RunResult> tried = tie ? tied_into_net(input, options, &round_progress, result, loops)
+                                           : remade_around(input, options, &round_progress, result, loops);
       if (!tried) continue;  // no loop could be tied in (each said why)
       if (plans_better(*tried, result, none_held)) {
-        tied_in = way == 1;
+        tied_in = tie;
         return tried;
       }
       why_not = tried->hoist_stats->feasible_pairs == 0
@@ -384,7 +387,7 @@ std::optional<RunResult> reinforced(const RawMesh& input, const RunOptions& opti
     } catch (const NoNetError& e) {
       why_not = e.what();
     }
-    if (progress) progress->note(label + (way == 0 ? "made again: " : "tied in: ") + why_not);
+    if (progress) progress->note(label + (tie ? "tied in: " : "made again: ") + why_not);
   }
   if (progress) progress->note(label + "the net of round " + std::to_string(round - 1) + " is kept");
   return std::nullopt;

@@ -68,10 +68,11 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
 }
 
 // Spot at 100 kg: its net holds on no anchor pair (no edge is overloaded, there is nothing to
-// reinforce through), so the round's loop goes over the top above the centre of gravity. The
-// net made again around it does not tighten; tied into the net as it stands, a knot wherever it
-// crosses a rope, it makes a net that tightens and holds, with a safe plan (docs/design-notes.md,
-// "Tying a loop into the net"). The written result passes validate.
+// reinforce through), so the round's loop goes over the top above the centre of gravity. Tied
+// into the net as it stands (tried first where no pair holds; the net made again around it does
+// not tighten), a knot wherever it crosses a rope, it makes a net that tightens and holds, with
+// a safe plan (docs/design-notes.md, "Tying a loop into the net"). The written result passes
+// validate.
 TEST(Pipeline, ANetNoPairHoldsGetsALoopOverTheTopTiedIn) {
   RunOptions opt;
   opt.mass_kg = 100;
