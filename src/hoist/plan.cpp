@@ -292,9 +292,8 @@ PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, con
 }
 
 std::optional<Vec3> top_on_plumb_line(const TriMesh& surface, const Vec3& center_of_gravity, const Vec3& up) {
-  double bottom = 1e300;
-  for (int v = 0; v < surface.num_vertices(); ++v) bottom = std::min(bottom, surface.vertex(v).dot(up));
   const Vec3 u = up.normalized();
+  const double bottom = -top_of(surface, -u);
   const Vec3 above = center_of_gravity + (top_of(surface, u) + 1 - center_of_gravity.dot(u)) * u;
   const Vec3 below = center_of_gravity + (bottom - 1 - center_of_gravity.dot(u)) * u;
   const std::optional<TriangleTree::Hit> hit = TriangleTree(surface).first_intersection(above, below);

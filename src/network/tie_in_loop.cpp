@@ -33,31 +33,38 @@ std::optional<std::pair<double, double>> crossing_along(const Vec3& a, const Vec
   return std::make_pair(t, u);
 }
 
-struct Box {
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  void add(const Vec3& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); }
-  bool near(const Box& o, double d) const {
-    return !((lo - o.hi).array() > d).any() && !((o.lo - hi).array() > d).any();
-  }
-};
+// Whether boxes a and b come within d of each other.
+bool boxes_near(const Box3& a, const Box3& b, double d) {
+  return !((a.min - b.max).array() > d).any() && !((b.min - a.max).array() > d).any();
+}
+
+Box3 segment_box(const Vec3& a, const Vec3& b) {
+  Box3 box;
+  box.extend(a), box.extend(b);
+  return box;
+}
+
+std::vector<double> arcs_of(const Polyline& line) {
+  std::vector<double> arc(line.size(), 0);
+  for (size_t i = 1; i < line.size(); ++i) arc[i] = arc[i - 1] + (line[i] - line[i - 1]).norm();
+  return arc;
+}
 
 std::vector<Crossing> find_crossings(const RopeGraph& net, const Polyline& lifted, const std::vector<Vec3>& normals,
                                      double max_rise, std::string& why_not) {
-  std::vector<double> loop_arc(lifted.size(), 0);
-  for (size_t i = 1; i < lifted.size(); ++i) loop_arc[i] = loop_arc[i - 1] + (lifted[i] - lifted[i - 1]).norm();
+  const std::vector<double> loop_arc = arcs_of(lifted);
+  std::vector<Box3> loop_boxes;
+  for (size_t j = 1; j < lifted.size(); ++j) loop_boxes.push_back(segment_box(lifted[j - 1], lifted[j]));
   std::vector<Crossing> out;
   for (int e = 0; e < net.num_edges(); ++e) {
     const Polyline& rope = net.edges[e].polyline;
     double arc = 0;
     for (size_t i = 1; i < rope.size(); ++i) {
       const double len = (rope[i] - rope[i - 1]).norm();
-      Box rb;
-      rb.add(rope[i - 1]), rb.add(rope[i]);
+      const Box3 rope_box = segment_box(rope[i - 1], rope[i]);
       for (size_t j = 1; j < lifted.size(); ++j) {
-        Box lb;
-        lb.add(lifted[j - 1]), lb.add(lifted[j]);
         // A rope far above the loop still crosses it seen along the normal: the margin finds it.
-        if (!rb.near(lb, 4 * max_rise)) continue;
+        if (!boxes_near(rope_box, loop_boxes[j - 1], 4 * max_rise)) continue;
         const auto hit = crossing_along(rope[i - 1], rope[i], lifted[j - 1], lifted[j], normals[j - 1]);
         if (!hit) continue;
         Crossing c;
@@ -125,12 +132,6 @@ Polyline piece_of(const Polyline& line, const std::vector<double>& arc, double s
     if (arc[i] > s0 && arc[i] < s1) out.push_back(line[i]);
   out.push_back(to);
   return out;
-}
-
-std::vector<double> arcs_of(const Polyline& line) {
-  std::vector<double> arc(line.size(), 0);
-  for (size_t i = 1; i < line.size(); ++i) arc[i] = arc[i - 1] + (line[i] - line[i - 1]).norm();
-  return arc;
 }
 
 // The tied net, built in steps: the ropes split at the crossings, the loop's pieces between
