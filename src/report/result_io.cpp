@@ -112,8 +112,7 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
     anchors.push_back({{"position", vec(frame.to_model(a.position))}, {"edge", a.edge}});
   json tensions = json::array();
   for (const auto& t : h.edge_tension_n) tensions.push_back({t[0], t[1]});
-  json out = {{"lift_point", vec(frame.to_model(h.lift_point))},
-          {"center_of_gravity", vec(frame.to_model(h.center_of_gravity))},
+  json out = {{"center_of_gravity", vec(frame.to_model(h.center_of_gravity))},
           {"mass_kg", h.mass_kg},
           {"anchors", anchors},
           {"sling_tension_n", {h.sling_tension_n[0], h.sling_tension_n[1]}},
@@ -128,6 +127,8 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
           {"valid", h.valid},
           {"reinforcement_rounds", h.reinforcement_rounds},
           {"reinforcement_tied_in", h.reinforcement_tied_in}};
+  // With no pair that holds there is no plan: no lift point to give (the anchors' edges are −1).
+  if (plan_has_anchors(h)) out["lift_point"] = vec(frame.to_model(h.lift_point));
   if (h.loaded_shape)
     out["loaded_shape"] = {{"hook", vec(frame.to_model(h.loaded_hook))},
                            {"anchors", {vec(frame.to_model(h.loaded_anchors[0])), vec(frame.to_model(h.loaded_anchors[1]))}},
@@ -481,7 +482,7 @@ void read_net(const json& j, LoadedResult& out) {
 
 HoistPlan read_hoist(const json& h) {
   HoistPlan plan;
-  plan.lift_point = read_vec(h.at("lift_point"), "lift_point");
+  if (h.contains("lift_point")) plan.lift_point = read_vec(h.at("lift_point"), "lift_point");
   plan.center_of_gravity = read_vec(h.at("center_of_gravity"), "center_of_gravity");
   plan.mass_kg = h.at("mass_kg").get<double>();
   for (int i = 0; i < 2; ++i) {

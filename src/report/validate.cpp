@@ -306,6 +306,11 @@ void check_hoist(Context& c) {
     return;
   }
   const HoistPlan& h = *c.result.hoist;
+  if (!plan_has_anchors(h)) {
+    c.fail("hoist", std::string("no anchor pair holds the net: there is no plan") +
+                        (h.valid ? ", yet it is marked valid" : " (marked invalid)"));
+    return;
+  }
   const Frame& fr = c.result.frame;
   const Vec3 up = c.result.up.normalized();
   const Vec3 lift = fr.to_unit(h.lift_point), cog = fr.to_unit(h.center_of_gravity);

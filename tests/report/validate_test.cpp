@@ -198,5 +198,22 @@ TEST(Validate, HoistPlanChecks) {
   EXPECT_EQ(status_of(slid_report, "hoist"), Status::kPass) << slid_report.text();
 }
 
+// Where no anchor pair holds the net, the plan is only its centre of gravity, mass and
+// material: written without a lift point, read back as such, and failed for that one reason
+// (not for a lift point at the origin and anchors on no edge).
+TEST(Validate, ANetNoPairHoldsHasNoPlanToCheck) {
+  RunResult r = testing::great_circle_result();
+  HoistPlan h;
+  h.center_of_gravity = Vec3::Zero();
+  h.mass_kg = 100;
+  h.valid = false;
+  r.hoist = h;
+  const ValidationReport report = validate_written(r);
+  EXPECT_EQ(status_of(report, "hoist"), Status::kFail);
+  EXPECT_NE(report.text().find("no anchor pair holds the net"), std::string::npos) << report.text();
+  EXPECT_EQ(report.text().find("lift point"), std::string::npos) << report.text();
+  EXPECT_EQ(report.text().find("unknown edge"), std::string::npos) << report.text();
+}
+
 }  // namespace
 }  // namespace ropenet

@@ -51,6 +51,10 @@ struct HoistPlan {
   std::array<double, 2> sling_length_m{0, 0};
 };
 
+/// False where no anchor pair holds the net: the plan is only its centre of gravity, mass and
+/// material (its anchors' edges are −1).
+inline bool plan_has_anchors(const HoistPlan& plan) { return plan.anchors[0].edge >= 0 && plan.anchors[1].edge >= 0; }
+
 /// The object's tilt when it hangs from a hook at `hook` (radians): the angle at the centre of
 /// gravity between the vertical and the hook.
 inline double hanging_tilt(const Vec3& hook, const Vec3& center_of_gravity, const Vec3& up) {
