@@ -176,14 +176,21 @@ void curves_stage(const RunOptions& options, Progress* progress, RunResult& resu
                    " assistant curves kept");
 }
 
-void select_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+SelectOptions select_options(const RunOptions& options, const RunResult& result) {
   SelectOptions so;
   so.rope_radius = rope_clearance_unit(result.intake, options);
   so.k1 = options.k1;
   so.k2 = options.k2;
   so.seed = options.seed;
   so.node_limit = options.selection_node_limit;
-  SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves, so);
+  so.excluded_curves = result.excluded_curves;
+  return so;
+}
+
+// The curve selection (eqs. 2–9) into `result`, and its figures to the log.
+void select_net(const RunOptions& options, Progress* progress, RunResult& result) {
+  SelectResult sel = select_rope_net(result.intake.surface, result.loops->loops, *result.curves,
+                                     select_options(options, result));
   if (progress) {
     progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +
                    " rope edges from " + std::to_string(sel.stats.selected) + " of " +
@@ -194,31 +201,16 @@ void select_stage(const RunOptions& options, Progress* progress, RunResult& resu
   }
   result.net = std::move(sel.graph);
   result.selection = sel.stats;
+  result.selected_curves = std::move(sel.selected);
 }
 
-void tighten_stage(const RunOptions& options, Progress* progress, RunResult& result) {
-  TightenOptions to;
-  to.rope_radius = rope_clearance_unit(result.intake, options);
-  to.friction = options.friction;
-  TightenResult t = tighten_net(result.intake.surface, *result.net, to);
-  if (progress) {
-    progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
-                   std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
-                   std::to_string(t.stats.max_residual).substr(0, 6) + ", " + std::to_string(t.stats.rounds) +
-                   " rounds of knot moves");
-    progress->fact("rope_length_unit", t.stats.length_after);
-    progress->fact("max_knot_residual", t.stats.max_residual);
-  }
-  // A tightened net must keep its layout and balance its knots (DESIGN §6); the relaxation
-  // does not reach that on every net yet (docs/design-notes.md), and then the run stops
-  // rather than write a net that breaks the invariants.
-  if (!t.stats.layout_kept)
-    throw NoNetError("tightening changed the net's layout (a rope slid across a knot); not written");
-  if (!t.stats.converged)
-    throw NoNetError("tightening stopped short of force balance (max knot residual " +
-                     std::to_string(t.stats.max_residual).substr(0, 6) + " > " + std::to_string(to.residual_tol) +
-                     "); not written");
-  measure_tightened_net(result.intake.surface, t, to);
+void select_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  select_net(options, progress, result);
+}
+
+// The tightened net and its figures into `result`.
+void accept_tightened(RunResult& result, TightenResult& t, const TightenOptions& used, Progress* progress) {
+  measure_tightened_net(result.intake.surface, t, used);
   result.net = std::move(t.graph);
   result.tightening = t.stats;
   result.metrics.max_knot_residual = t.stats.max_residual;
@@ -227,6 +219,80 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
   if (progress) {
     progress->fact("max_penetration_unit", t.stats.max_penetration);
     if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+  }
+}
+
+// Why a tightened net may not be written (DESIGN §6: it keeps its layout and balances its
+// knots); empty if it may.
+std::string unwritable(const TightenStats& st, const TightenOptions& used) {
+  if (!st.layout_kept) return "tightening changed the net's layout (a rope slid across a knot); not written";
+  if (!st.converged)
+    return "tightening stopped short of force balance (max knot residual " +
+           std::to_string(st.max_residual).substr(0, 6) + " > " + std::to_string(used.residual_tol) +
+           "); not written";
+  return "";
+}
+
+// The selected assistant curves that pass within `reach` of one of `knots` (positions in the
+// selected net, where the knots are the curves' crossings).
+std::vector<int> curves_through(const RunResult& result, const std::vector<int>& knots, double reach) {
+  std::vector<int> through;
+  for (int c : result.selected_curves)
+    for (int k : knots)
+      if (squared_distance_to_polyline(result.net->nodes[k], result.curves->curves[c].curve.polyline()) <=
+          reach * reach) {
+        through.push_back(c);
+        break;
+      }
+  return through;
+}
+
+std::string after_reselections(int times) {
+  return times == 0 ? "" : " (after choosing the net " + std::to_string(times) + " more time" + (times > 1 ? "s)" : ")");
+}
+
+// Tightening (paper §5.1). A net that does not settle — a knot out of its order or out of
+// balance — is chosen again without the assistant curves through its unsettled knots, at most
+// options.reselections times: the relaxation cannot mend a knot its curves' drawing makes
+// one-sided or out of order (docs/design-notes.md, "A net chosen again"). Exclusions add up, so
+// no net comes back.
+void tighten_stage(const RunOptions& options, Progress* progress, RunResult& result) {
+  TightenOptions to;
+  to.rope_radius = rope_clearance_unit(result.intake, options);
+  to.friction = options.friction;
+  for (int attempt = 0;; ++attempt) {
+    TightenResult t = tighten_net(result.intake.surface, *result.net, to);
+    if (progress) {
+      progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
+                     std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
+                     std::to_string(t.stats.max_residual).substr(0, 6) + ", " + std::to_string(t.stats.rounds) +
+                     " rounds of knot moves");
+      progress->fact("rope_length_unit", t.stats.length_after);
+      progress->fact("max_knot_residual", t.stats.max_residual);
+    }
+    const std::string failure = unwritable(t.stats, to);
+    if (failure.empty()) {
+      accept_tightened(result, t, to, progress);
+      return;
+    }
+    const std::vector<int> through = curves_through(result, t.stats.unsettled_knots, kKnotSizeRadii * to.rope_radius);
+    if (attempt >= options.reselections || through.empty()) {
+      if (progress && through.empty()) progress->note("no assistant curve passes the unsettled knots");
+      throw NoNetError(failure + after_reselections(attempt));
+    }
+    if (progress)
+      progress->note(failure.substr(0, failure.find(';')) + ": choosing the net again without the " +
+                     std::to_string(through.size()) + " curves through its " +
+                     std::to_string(t.stats.unsettled_knots.size()) + " unsettled knots");
+    result.excluded_curves.insert(result.excluded_curves.end(), through.begin(), through.end());
+    try {
+      select_net(options, progress, result);
+      result.selection->reselections = attempt + 1;
+      result.selection->excluded_curves = static_cast<int>(result.excluded_curves.size());
+    } catch (const NoNetError& e) {
+      if (progress) progress->note(std::string("the net chosen again: ") + e.what());
+      throw NoNetError(failure + after_reselections(attempt));
+    }
   }
 }
 
@@ -304,6 +370,8 @@ std::optional<RunResult> remade_around(const RawMesh& input, const RunOptions& o
   next.loops->loops.insert(next.loops->loops.end(), loops.begin(), loops.end());
   RunOptions round_options = options;
   round_options.selection_node_limit = options.reinforcement_node_limit;
+  round_options.reselections = 0;
+  next.excluded_curves.clear();  // indices into the curves traced before
   for (Stage stage : {Stage::kField, Stage::kCurves, Stage::kSelect, Stage::kTighten, Stage::kHoist})
     stage_body(stage, input, round_options, progress, next);
   return next;
@@ -333,7 +401,9 @@ std::optional<RunResult> tied_into_net(const RawMesh& input, const RunOptions& o
     ++tied;
   }
   if (tied == 0) return std::nullopt;
-  for (Stage stage : {Stage::kTighten, Stage::kHoist}) stage_body(stage, input, options, progress, next);
+  RunOptions round_options = options;
+  round_options.reselections = 0;  // the net is the one it was tied into, not a new choice
+  for (Stage stage : {Stage::kTighten, Stage::kHoist}) stage_body(stage, input, round_options, progress, next);
   return next;
 }
 

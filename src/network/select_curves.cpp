@@ -89,8 +89,11 @@ Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& 
   p.maximize = true;
   p.node_limit = opt.node_limit;
   p.time_limit_s = opt.time_limit_s;
+  const auto excluded = [&](const Candidate& c) {
+    return std::find(opt.excluded_curves.begin(), opt.excluded_curves.end(), c.trace_index) != opt.excluded_curves.end();
+  };
   for (const Candidate& c : net.candidates)
-    p.add_variable({0, c.wrong_side_chord && !relax.wrong_side_chords ? 0.0 : 1.0,
+    p.add_variable({0, (c.wrong_side_chord && !relax.wrong_side_chords) || excluded(c) ? 0.0 : 1.0,
                     opt.minimize_length ? -c.length : c.length, true, "curve" + std::to_string(c.trace_index)});  // eq. (2)
   m.curve_vars = static_cast<int>(net.candidates.size());
 

@@ -557,8 +557,11 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.blocked_edges = relax.blocked_edges();
   measure(dist, relax, result.graph, opt, st);
   st.converged = st.max_residual <= opt.residual_tol;
-  for (int k = 0; k < knots; ++k)
-    if (!relax.layout_kept(k)) st.layout_kept = false;
+  for (int k = 0; k < knots; ++k) {
+    const bool kept = relax.layout_kept(k);
+    if (!kept) st.layout_kept = false;
+    if (!kept || relax.residual(k) > opt.residual_tol) st.unsettled_knots.push_back(k);
+  }
   st.friction = opt.friction;
   st.tension_ratio = opt.tension_ratio;
   st.knot_size = relax.knot_size();

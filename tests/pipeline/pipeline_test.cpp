@@ -1,6 +1,7 @@
 // The orchestrator: stage order, stop-after, and honest refusal of stages not built yet.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "ropenet/core/errors.h"
@@ -91,6 +92,33 @@ TEST(Pipeline, ANetNoPairHoldsGetsALoopOverTheTopTiedIn) {
   write_result_folder(r, dir);
   const ValidationReport report = validate_result(load_result_folder(dir));
   EXPECT_TRUE(report.ok()) << report.text();
+}
+
+// The built-in watering can's first net does not settle: two knots leave their order when it
+// is tightened (a knot with a loop and two parallel edges). Chosen again without the assistant
+// curves through those knots, its net tightens, balanced with the layout kept, and none of the
+// curves left out is in it; the written result passes validate. Without choosing again the run
+// stops (exit 4).
+TEST(Pipeline, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnots) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const RawMesh can = load_input("shape:watering_can");
+  const RunResult r = run_pipeline(can, "shape:watering_can", opt);
+  ASSERT_TRUE(r.tightening && r.selection);
+  EXPECT_TRUE(r.tightening->converged);
+  EXPECT_TRUE(r.tightening->layout_kept);
+  EXPECT_GE(r.selection->reselections, 1);
+  EXPECT_EQ(r.selection->excluded_curves, static_cast<int>(r.excluded_curves.size()));
+  ASSERT_FALSE(r.excluded_curves.empty());
+  for (int c : r.excluded_curves)
+    EXPECT_EQ(std::count(r.selected_curves.begin(), r.selected_curves.end(), c), 0) << "curve " << c;
+  const std::string dir = testing::scratch_dir("pipeline") + "/chosen_again";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
+
+  opt.reselections = 0;
+  EXPECT_THROW(run_pipeline(can, "shape:watering_can", opt), NoNetError);
 }
 
 // A progress that keeps the last value of every fact.

@@ -238,7 +238,9 @@ TEST(Tighten, BalancedNetsPassValidate) {
                                            // radius beyond a rope's centre line), judged alike by validate:
                                            testing::mesh_path("bunny.off"),
                                            // Ropes that leave into the air over their neighbours:
-                                           testing::mesh_path("fertility.off")};
+                                           testing::mesh_path("fertility.off"),
+                                           // Chosen again without the curves through knots that did not settle:
+                                           testing::mesh_path("cow.off")};
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);
     RunOptions opt;

@@ -48,6 +48,9 @@ struct RunOptions {
   /// reinforcement_node_limit instead: a round is tried, and kept only if it plans better.
   long selection_node_limit = 10000;
   long reinforcement_node_limit = 2000;
+  /// A net that does not settle when tightened is chosen again, at most this many times,
+  /// without the assistant curves through its unsettled knots (0 in reinforcement rounds).
+  int reselections = 5;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)

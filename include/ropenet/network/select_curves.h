@@ -33,6 +33,9 @@ struct SelectOptions {
   /// hold the net together; tests use it to see the connectivity cuts at work.
   bool minimize_length = false;
   double rope_radius = 0.005;       ///< unit frame; the digons whose ropes fall together (digons.cpp)
+  /// Assistant curves (trace indices) the program may not choose: those through knots of an
+  /// earlier net that did not tighten (pipeline, "A net chosen again").
+  std::vector<int> excluded_curves;
 };
 
 struct SelectStats {
@@ -59,6 +62,10 @@ struct SelectStats {
   /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
   /// is the embedding the rotation describes).
   int unknotted_crossings = 0;
+  /// Times the net was chosen again because the one before did not settle when tightened,
+  /// and the assistant curves left out for that (SelectOptions::excluded_curves; pipeline).
+  int reselections = 0;
+  int excluded_curves = 0;
 };
 
 struct SelectResult {

@@ -77,6 +77,8 @@ struct TightenStats {
   double max_penetration = 0;  ///< deepest centre-line point inside the object (unit frame)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
+  /// Knots whose layout changed or whose residual is over the tolerance, in index order.
+  std::vector<int> unsettled_knots;
 };
 
 struct TightenResult {
