@@ -234,17 +234,45 @@ std::string unwritable(const TightenStats& st, const TightenOptions& used) {
 }
 
 // The selected assistant curves that pass within `reach` of one of `knots` (positions in the
-// selected net, where the knots are the curves' crossings).
+// selected net, where the knots are the curves' crossings). A knot no curve passes (a cap's, or
+// a crossing of key loops) stands for the knots its edges lead to.
 std::vector<int> curves_through(const RunResult& result, const std::vector<int>& knots, double reach) {
+  const RopeGraph& net = *result.net;
+  const auto passes = [&](int c, int k) {
+    return squared_distance_to_polyline(net.nodes[k], result.curves->curves[c].curve.polyline()) <= reach * reach;
+  };
+  const std::vector<std::vector<HalfEdgeRef>> incident = incident_halfedges(net);
   std::vector<int> through;
-  for (int c : result.selected_curves)
-    for (int k : knots)
-      if (squared_distance_to_polyline(result.net->nodes[k], result.curves->curves[c].curve.polyline()) <=
-          reach * reach) {
-        through.push_back(c);
-        break;
-      }
+  const auto add = [&](int c) {
+    if (std::find(through.begin(), through.end(), c) == through.end()) through.push_back(c);
+  };
+  for (int k : knots) {
+    bool any = false;
+    for (int c : result.selected_curves)
+      if (passes(c, k)) add(c), any = true;
+    if (any) continue;
+    for (const HalfEdgeRef& h : incident[k])
+      for (int c : result.selected_curves)
+        if (passes(c, net.edges[h.edge].ends[1 - h.end])) add(c);
+  }
+  std::sort(through.begin(), through.end());
   return through;
+}
+
+// The net selected again with `curves` left out too; false (and nothing left out) where that net
+// cannot be built.
+bool chosen_again_without(const std::vector<int>& curves, const RunOptions& options, Progress* progress,
+                          RunResult& result) {
+  const size_t before = result.excluded_curves.size();
+  result.excluded_curves.insert(result.excluded_curves.end(), curves.begin(), curves.end());
+  try {
+    select_net(options, progress, result);
+    return true;
+  } catch (const NoNetError& e) {
+    if (progress) progress->note(std::string("the net chosen again: ") + e.what());
+    result.excluded_curves.resize(before);
+    return false;
+  }
 }
 
 std::string after_reselections(int times) {
@@ -284,15 +312,13 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
       progress->note(failure.substr(0, failure.find(';')) + ": choosing the net again without the " +
                      std::to_string(through.size()) + " curves through its " +
                      std::to_string(t.stats.unsettled_knots.size()) + " unsettled knots");
-    result.excluded_curves.insert(result.excluded_curves.end(), through.begin(), through.end());
-    try {
-      select_net(options, progress, result);
-      result.selection->reselections = attempt + 1;
-      result.selection->excluded_curves = static_cast<int>(result.excluded_curves.size());
-    } catch (const NoNetError& e) {
-      if (progress) progress->note(std::string("the net chosen again: ") + e.what());
-      throw NoNetError(failure + after_reselections(attempt));
-    }
+    // Where the net chosen without them all cannot be built, without each alone (the first few).
+    bool chosen = chosen_again_without(through, options, progress, result);
+    for (size_t i = 0; !chosen && through.size() > 1 && i < std::min<size_t>(through.size(), 3); ++i)
+      chosen = chosen_again_without({through[i]}, options, progress, result);
+    if (!chosen) throw NoNetError(failure + after_reselections(attempt));
+    result.selection->reselections = attempt + 1;
+    result.selection->excluded_curves = static_cast<int>(result.excluded_curves.size());
   }
 }
 
