@@ -257,6 +257,19 @@ Polyline loop_piece(const SurfaceCurve& c, const std::vector<double>& arc, doubl
   return out;
 }
 
+// A knot two of whose ropes leave it in one direction (an assistant curve that runs along
+// another rope from it): no rotation can be read there. Names the chosen curves (trace
+// indices) whose ropes leave that knot, for the selection to choose again without them.
+class AmbiguousKnotError : public NoNetError {
+ public:
+  AmbiguousKnotError(const std::string& message, std::vector<int> curves)
+      : NoNetError(message), curves_(std::move(curves)) {}
+  const std::vector<int>& curves() const { return curves_; }
+
+ private:
+  std::vector<int> curves_;
+};
+
 class GraphBuilder {
  public:
   GraphBuilder(const TriMesh& mesh, const std::vector<KeyLoop>& loops, const CurveNetwork& net,
@@ -345,6 +358,7 @@ class GraphBuilder {
         e.polyline = piece(cd.polyline, cd.arc, knots[i].at, knots[i + 1].at, graph_.nodes[e.ends[0]],
                            graph_.nodes[e.ends[1]]);
         e.kind = EdgeKind::kAssistant;
+        curve_of_edge_[graph_.num_edges()] = cd.trace_index;
         graph_.edges.push_back(std::move(e));
       }
     }
@@ -424,7 +438,11 @@ class GraphBuilder {
                    std::to_string(d.x()).substr(0, 5) + "," + std::to_string(d.y()).substr(0, 5) + "," +
                    std::to_string(d.z()).substr(0, 5) + ")";
         }
-        throw NoNetError("two rope edges leave knot " + std::to_string(n) + " in the same direction:" + kinds);
+        std::vector<int> curves;
+        for (const HalfEdgeRef& h : incident[n])
+          if (curve_of_edge_.count(h.edge)) curves.push_back(curve_of_edge_.at(h.edge));
+        throw AmbiguousKnotError("two rope edges leave knot " + std::to_string(n) + " in the same direction:" + kinds,
+                                 curves);
       }
       graph_.rotation.push_back(*rot);
     }
@@ -438,9 +456,12 @@ class GraphBuilder {
   double edge_;
   std::vector<int> node_knot_;
   std::vector<std::vector<KnotOnCurve>> on_loop_;
+  std::map<int, int> curve_of_edge_;  // assistant edges: the trace index of their curve
   RopeGraph graph_;
 };
 
+
+constexpr int kMaxAmbiguousKnots = 3;
 
 // Candidate ends per active loop: how much a loop can take part in the net.
 std::vector<int> ends_per_loop(const CurveNetwork& net, int loops) {
@@ -526,7 +547,9 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
 }  // namespace
 
 SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& loops,
-                             const TraceResult& trace, const SelectOptions& opt) {
+                             const TraceResult& trace, const SelectOptions& options) {
+  SelectOptions opt = options;  // its excluded curves grow where a knot is ambiguous (below)
+  int ambiguous_knots = 0;
   if (loops.empty()) throw NoNetError("no key loop to build a net on");
   const int nl = static_cast<int>(loops.size());
   std::vector<char> active(nl, 1);
@@ -574,6 +597,15 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
     GraphBuilder builder(mesh, loops, net, chosen);
     try {
       result.graph = builder.build();
+    } catch (const AmbiguousKnotError& e) {
+      // A curve that runs along another rope from a knot: choose again without the curves
+      // there (a few times at most), rather than give up the net.
+      if (e.curves().empty() || ++ambiguous_knots > kMaxAmbiguousKnots) throw;
+      opt.excluded_curves.insert(opt.excluded_curves.end(), e.curves().begin(), e.curves().end());
+      const std::string what = e.what();
+      st.relaxations.push_back("left out " + std::to_string(e.curves().size()) + " curve(s) where " +
+                               what.substr(0, what.find(':')));
+      continue;
     } catch (const CapError& e) {
       // An ending side with no room even for paired paths: leave that loop out and choose again.
       if (std::count(active.begin(), active.end(), 1) <= 1) throw;
