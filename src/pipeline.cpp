@@ -275,6 +275,16 @@ bool chosen_again_without(const std::vector<int>& curves, const RunOptions& opti
   }
 }
 
+void tell_tightening(const TightenStats& st, Progress* progress) {
+  if (!progress) return;
+  progress->note("rope " + std::to_string(st.length_before).substr(0, 6) + " → " +
+                 std::to_string(st.length_after).substr(0, 6) + " (unit frame), max knot residual " +
+                 std::to_string(st.max_residual).substr(0, 6) + ", " + std::to_string(st.rounds) +
+                 " rounds of knot moves");
+  progress->fact("rope_length_unit", st.length_after);
+  progress->fact("max_knot_residual", st.max_residual);
+}
+
 std::string after_reselections(int times) {
   return times == 0 ? "" : " (after choosing the net " + std::to_string(times) + " more time" + (times > 1 ? "s)" : ")");
 }
@@ -290,14 +300,7 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
   to.friction = options.friction;
   for (int attempt = 0;; ++attempt) {
     TightenResult t = tighten_net(result.intake.surface, *result.net, to);
-    if (progress) {
-      progress->note("rope " + std::to_string(t.stats.length_before).substr(0, 6) + " → " +
-                     std::to_string(t.stats.length_after).substr(0, 6) + " (unit frame), max knot residual " +
-                     std::to_string(t.stats.max_residual).substr(0, 6) + ", " + std::to_string(t.stats.rounds) +
-                     " rounds of knot moves");
-      progress->fact("rope_length_unit", t.stats.length_after);
-      progress->fact("max_knot_residual", t.stats.max_residual);
-    }
+    tell_tightening(t.stats, progress);
     const std::string failure = unwritable(t.stats, to);
     if (failure.empty()) {
       accept_tightened(result, t, to, progress);
