@@ -230,6 +230,8 @@ std::string unwritable(const TightenStats& st, const TightenOptions& used) {
     return "tightening stopped short of force balance (max knot residual " +
            std::to_string(st.max_residual).substr(0, 6) + " > " + std::to_string(used.residual_tol) +
            "); not written";
+  if (st.bent_points > 0)
+    return "tightening left " + std::to_string(st.bent_points) + " rope point(s) bending in mid-air; not written";
   return "";
 }
 

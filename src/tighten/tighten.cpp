@@ -479,13 +479,31 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
     st.min_evenness = std::min(st.min_evenness, even);
     st.mean_evenness += even / net.num_nodes();
   }
+  for (int edge = 0; edge < net.num_edges(); ++edge) {
+    const Polyline& line = net.edges[edge].polyline;
+    for (size_t i = 1; i + 1 < line.size(); ++i) {
+      if (dist.query(line[i]).signed_distance <= relax.contact()) continue;
+      const Vec3 a = line[i] - line[i - 1], b = line[i + 1] - line[i];
+      if (a.norm() == 0 || b.norm() == 0) continue;
+      const double bend = 1 - a.normalized().dot(b.normalized());
+      st.max_bend_off_surface = std::max(st.max_bend_off_surface, bend);
+      if (bend > kStraightTol) ++st.bent_points;
+    }
+  }
+}
+
+// Both knots of every edge with a point that bends in mid-air.
+std::vector<int> knots_of_bent_edges(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net) {
+  std::vector<int> knots;
   for (const RopeEdge& e : net.edges)
     for (size_t i = 1; i + 1 < e.polyline.size(); ++i) {
-      if (dist.query(e.polyline[i]).signed_distance <= relax.contact()) continue;
       const Vec3 a = e.polyline[i] - e.polyline[i - 1], b = e.polyline[i + 1] - e.polyline[i];
-      if (a.norm() > 0 && b.norm() > 0)
-        st.max_bend_off_surface = std::max(st.max_bend_off_surface, 1 - a.normalized().dot(b.normalized()));
+      if (a.norm() == 0 || b.norm() == 0 || 1 - a.normalized().dot(b.normalized()) <= kStraightTol) continue;
+      if (dist.query(e.polyline[i]).signed_distance <= relax.contact()) continue;
+      knots.insert(knots.end(), e.ends.begin(), e.ends.end());
+      break;
     }
+  return knots;
 }
 
 }  // namespace
@@ -562,6 +580,10 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
     if (!kept) st.layout_kept = false;
     if (!kept || relax.residual(k) > opt.residual_tol) st.unsettled_knots.push_back(k);
   }
+  // A net that fails only by a rope bending in mid-air: that rope's knots.
+  if (st.unsettled_knots.empty()) st.unsettled_knots = knots_of_bent_edges(dist, relax, result.graph);
+  std::sort(st.unsettled_knots.begin(), st.unsettled_knots.end());
+  st.unsettled_knots.erase(std::unique(st.unsettled_knots.begin(), st.unsettled_knots.end()), st.unsettled_knots.end());
   st.friction = opt.friction;
   st.tension_ratio = opt.tension_ratio;
   st.knot_size = relax.knot_size();

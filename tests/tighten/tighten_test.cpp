@@ -9,6 +9,7 @@
 #include "backends/cgal/cgal_backend.h"
 #include "report/great_circles.h"
 #include "ropenet/core/signed_distance.h"
+#include "ropenet/core/errors.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
 #include "ropenet/report/validate.h"
@@ -278,6 +279,28 @@ TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   write_result_folder(r, dir);
   const ValidationReport report = validate_result(load_result_folder(dir));
   EXPECT_TRUE(report.ok()) << report.text();
+}
+
+// The stage writes only what validate accepts, rope points in mid-air straight included. The
+// penguin's 8th net, chosen again 7 times, balanced with its layout kept but left a rope point
+// bending in mid-air: it was written (exit 0) and validate failed it. Now it is refused, and the
+// run either ends on a net validate accepts or stops with NoNetError.
+TEST(Tighten, ANetWithARopeBendingInMidAirIsNotWritten) {
+  const std::string input = testing::mesh_path("penguin.obj");
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  opt.reselections = 7;
+  try {
+    const RunResult r = run_pipeline(load_input(input), input, opt);
+    ASSERT_TRUE(r.tightening.has_value());
+    EXPECT_EQ(r.tightening->bent_points, 0);
+    const std::string dir = testing::scratch_dir("tighten") + "/bent";
+    write_result_folder(r, dir);
+    const ValidationReport report = validate_result(load_result_folder(dir));
+    EXPECT_TRUE(report.ok()) << report.text();
+  } catch (const NoNetError&) {
+    SUCCEED();  // refused: nothing written
+  }
 }
 
 }  // namespace

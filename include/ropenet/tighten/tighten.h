@@ -64,6 +64,7 @@ struct TightenStats {
   double tension_ratio = 0;   ///< as used
   double mean_residual = 0;
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
+  int bent_points = 0;        ///< points not in contact that turn by more than kStraightTol
   double friction = 0;        ///< as used
   double knot_size = 0;       ///< as used (unit frame)
   double min_edge_length = 0; ///< as used (unit frame)
@@ -77,7 +78,8 @@ struct TightenStats {
   double max_penetration = 0;  ///< deepest centre-line point inside the object (unit frame)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
-  /// Knots whose layout changed or whose residual is over the tolerance, in index order.
+  /// Knots whose layout changed or whose residual is over the tolerance, in index order; where
+  /// there are none, both knots of every edge that bends in mid-air.
   std::vector<int> unsettled_knots;
 };
 
@@ -93,6 +95,10 @@ constexpr double kBundleAngle = 0.05;
 
 /// An edge at most this many times min_edge_length long counts as two knots touching.
 constexpr double kTouchBand = 1.25;
+
+/// A rope point in mid-air is straight if its turn, 1 − cos, is at most this (validate's
+/// default straight_tol): a rope in the air has nothing to bend it.
+constexpr double kStraightTol = 0.02;
 
 /// A knot's size, in rope radii: a twisted knot is about six radii across.
 constexpr double kKnotSizeRadii = 6;
