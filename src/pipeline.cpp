@@ -341,14 +341,15 @@ void stage_body(Stage stage, const RawMesh& input, const RunOptions& options, Pr
   }
 }
 
-// Midpoints of the edges whose stress in the plan found is over the limit.
-std::vector<Vec3> overloaded_midpoints(const RunResult& result) {
+// The points at fraction `at` of their length of the edges whose stress in the plan found is
+// over the limit.
+std::vector<Vec3> overloaded_points(const RunResult& result, double at) {
   std::vector<Vec3> points;
   const HoistPlan& plan = *result.hoist;
   for (size_t e = 0; e < plan.edge_stress_pa.size() && e < result.net->edges.size(); ++e)
     if (plan.edge_stress_pa[e] > plan.material.yield_pa) {
       const Polyline& line = result.net->edges[e].polyline;
-      points.push_back(point_at_arc_length(line, 0.5 * polyline_length(line)));
+      points.push_back(point_at_arc_length(line, at * polyline_length(line)));
     }
   return points;
 }
@@ -443,8 +444,8 @@ std::optional<RunResult> tied_into_net(const RawMesh& input, const RunOptions& o
 // the plumb line, or none where the slings reach), where the plumb line enters the object from
 // above: a loop over the top crosses the plumb line's vertical planes on both sides
 // (docs/design-notes.md, "Reinforcing a net no pair can hold"). Empty: nothing to reinforce.
-std::vector<Vec3> reinforcement_points(const RunResult& result, Progress* progress) {
-  std::vector<Vec3> through = overloaded_midpoints(result);
+std::vector<Vec3> reinforcement_points(const RunResult& result, double at, Progress* progress) {
+  std::vector<Vec3> through = overloaded_points(result, at);
   const bool none_held = result.hoist_stats->feasible_pairs == 0;
   if (through.empty() && none_held)
     if (const std::optional<Vec3> top =
@@ -503,17 +504,26 @@ void reinforce(const RawMesh& input, const RunOptions& options, Progress* progre
   const auto start = std::chrono::steady_clock::now();
   bool ran = false;
   for (int round = 1; round <= options.reinforcement_rounds && result.hoist && !result.hoist->valid; ++round) {
-    const std::vector<Vec3> through = reinforcement_points(result, progress);
-    if (through.empty()) break;
-    if (!ran && progress) progress->stage_begin("reinforce");
-    ran = true;
-    const ReinforcementLoops added =
-        reinforcement_loops(result.intake.surface, *result.field, result.loops->loops, through);
-    if (progress)
-      for (const std::string& note : added.notes) progress->note(note);
-    if (added.loops.empty()) break;
+    // The loops go through the overloaded edges' midpoints; where no net with them plans
+    // better, through the points at a third and two thirds of those edges (a loop beside the
+    // midpoint may tie in where the midpoint's would put a knot too close to one of the net's).
     bool tied_in = false;
-    std::optional<RunResult> next = reinforced(input, options, progress, result, added.loops, round, tied_in);
+    std::optional<RunResult> next;
+    for (const double at : {0.5, 1.0 / 3, 2.0 / 3}) {
+      const std::vector<Vec3> through = reinforcement_points(result, at, at == 0.5 ? progress : nullptr);
+      if (through.empty()) break;
+      if (!ran && progress) progress->stage_begin("reinforce");
+      ran = true;
+      if (at != 0.5 && progress)
+        progress->note("reinforcement: loops through the overloaded edges at " + std::string(at < 0.5 ? "a third" : "two thirds") +
+                       " of their length instead");
+      const ReinforcementLoops added =
+          reinforcement_loops(result.intake.surface, *result.field, result.loops->loops, through);
+      if (progress)
+        for (const std::string& note : added.notes) progress->note(note);
+      if (!added.loops.empty()) next = reinforced(input, options, progress, result, added.loops, round, tied_in);
+      if (next || result.hoist_stats->feasible_pairs == 0) break;  // the top (no pair held) is one point
+    }
     if (!next) break;
     next->hoist->reinforcement_rounds = round;
     next->hoist->reinforcement_tied_in = result.hoist->reinforcement_tied_in + (tied_in ? 1 : 0);

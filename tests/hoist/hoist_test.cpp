@@ -288,9 +288,10 @@ TEST(HoistPlan, PlansOnBalancedNetsHoldAndPassValidate) {
 TEST(HoistPlan, APieceInTheAirThatLandsOnAnEdgeBearsOnTheFacesBeyondIt) {
   // The mug's slings lift the rope into V's whose pieces land on its rim; the rope goes on over
   // the rim, and only the rim's outer face can take the pull down it. With the contact of the
-  // landing point alone no pair held.
+  // landing point alone no pair held. (The first net's statics: no reinforcement round.)
   RunOptions opt;
   opt.mass_kg = 100;
+  opt.reinforcement_rounds = 0;
   const RunResult r = hoisted("shape:mug", opt);
   ASSERT_TRUE(r.hoist_stats.has_value());
   EXPECT_GT(r.hoist_stats->feasible_pairs, r.hoist_stats->solved_pairs / 2);

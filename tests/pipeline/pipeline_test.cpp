@@ -148,6 +148,27 @@ TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   EXPECT_DOUBLE_EQ(facts.numbers.at("rope_length_unit"), r.net->total_length());
 }
 
+// The built-in mug at 100 kg: its best plan is just over the limit (1.031 λ). The loop through
+// the overloaded edge's midpoint neither ties in (a knot too close to one of the net's) nor makes
+// a net that holds; the loops beside it, at a third and at two thirds of the edge, are tried
+// next, and the net made again around the latter holds a safe plan, which validate accepts.
+TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
+  RunOptions opt;
+  opt.mass_kg = 100;
+  opt.stop_after = Stage::kHoist;
+  LastFacts facts;
+  const RunResult r = run_pipeline(load_input("shape:mug"), "shape:mug", opt, &facts);
+  ASSERT_TRUE(r.hoist.has_value());
+  EXPECT_NE(facts.notes.find("at a third of their length instead"), std::string::npos) << facts.notes;
+  EXPECT_TRUE(r.hoist->valid);
+  EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
+  EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);
+  const std::string dir = testing::scratch_dir("pipeline") + "/beside";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
+}
+
 TEST(Pipeline, StageNamesRoundTrip) {
   for (Stage s : kAllStages) EXPECT_EQ(parse_stage(stage_name(s)), s);
   EXPECT_FALSE(parse_stage("loop").has_value());
