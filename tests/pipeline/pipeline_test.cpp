@@ -13,6 +13,14 @@
 namespace ropenet {
 namespace {
 
+// Writes `r` to a scratch folder and checks that validate accepts what was written.
+void expect_written_result_valid(const RunResult& r, const std::string& name) {
+  const std::string dir = testing::scratch_dir("pipeline") + "/" + name;
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
+}
+
 TEST(Pipeline, StopAfterIntakeRunsOnlyIntake) {
   RunOptions opt;
   opt.stop_after = Stage::kIntake;
@@ -88,10 +96,7 @@ TEST(Pipeline, ANetNoPairHoldsGetsALoopOverTheTopTiedIn) {
   int loop_edges = 0;
   for (const RopeEdge& e : r.net->edges) loop_edges += e.kind == EdgeKind::kReinforcement;
   EXPECT_GE(loop_edges, 2);
-  const std::string dir = testing::scratch_dir("pipeline") + "/tied";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
+  expect_written_result_valid(r, "tied");
 }
 
 // The built-in watering can's first net does not settle: two knots leave their order when it
@@ -112,10 +117,7 @@ TEST(Pipeline, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnots
   ASSERT_FALSE(r.excluded_curves.empty());
   for (int c : r.excluded_curves)
     EXPECT_EQ(std::count(r.selected_curves.begin(), r.selected_curves.end(), c), 0) << "curve " << c;
-  const std::string dir = testing::scratch_dir("pipeline") + "/chosen_again";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
+  expect_written_result_valid(r, "chosen_again");
 
   opt.reselections = 0;
   EXPECT_THROW(run_pipeline(can, "shape:watering_can", opt), NoNetError);
@@ -163,10 +165,7 @@ TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
   EXPECT_TRUE(r.hoist->valid);
   EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
   EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);
-  const std::string dir = testing::scratch_dir("pipeline") + "/beside";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
+  expect_written_result_valid(r, "beside");
 }
 
 TEST(Pipeline, StageNamesRoundTrip) {
