@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "ropenet/core/errors.h"
@@ -300,6 +302,7 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
   TightenOptions to;
   to.rope_radius = rope_clearance_unit(result.intake, options);
   to.friction = options.friction;
+  std::optional<TightenStats> before;
   for (int attempt = 0;; ++attempt) {
     TightenResult t = tighten_net(result.intake.surface, *result.net, to);
     tell_tightening(t.stats, progress);
@@ -308,6 +311,14 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
       accept_tightened(result, t, to, progress);
       return;
     }
+    // The same worst residual on a net of the same length: the curves left out were stand-ins
+    // for others alike, and the same knot came back; choosing again would only repeat it.
+    if (before && std::abs(t.stats.max_residual - before->max_residual) <= 1e-6 * t.stats.max_residual &&
+        std::abs(t.stats.length_after - before->length_after) <= 1e-3 * t.stats.length_after) {
+      if (progress) progress->note("the net chosen again fails as the one before: not chosen again");
+      throw NoNetError(failure + after_reselections(attempt));
+    }
+    before = t.stats;
     const std::vector<int> through = curves_through(result, t.stats.unsettled_knots, kKnotSizeRadii * to.rope_radius);
     if (attempt >= options.reselections || through.empty()) {
       if (progress && through.empty()) progress->note("no assistant curve passes the unsettled knots");

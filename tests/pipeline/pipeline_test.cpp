@@ -168,6 +168,24 @@ TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
   expect_written_result_valid(r, "beside");
 }
 
+// Woody's net stops short of balance at a one-sided knot; chosen again without the curves near
+// it, the same knot comes back (near-copies of the curves take their place): the second net fails
+// with the same residual at the same length, and the run stops there (exit 4) instead of
+// choosing again four more times.
+TEST(Pipeline, ANetThatComesBackTheSameIsNotChosenAgain) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const std::string woody = testing::mesh_path("woody.obj");
+  LastFacts facts;
+  EXPECT_THROW(run_pipeline(load_input(woody), woody, opt, &facts), NoNetError);
+  EXPECT_NE(facts.notes.find("fails as the one before"), std::string::npos) << facts.notes;
+  size_t tightenings = 0;
+  for (size_t at = facts.notes.find("rounds of knot moves"); at != std::string::npos;
+       at = facts.notes.find("rounds of knot moves", at + 1))
+    ++tightenings;
+  EXPECT_EQ(tightenings, 2u) << facts.notes;
+}
+
 TEST(Pipeline, StageNamesRoundTrip) {
   for (Stage s : kAllStages) EXPECT_EQ(parse_stage(stage_name(s)), s);
   EXPECT_FALSE(parse_stage("loop").has_value());
