@@ -464,6 +464,14 @@ class KnotRelaxer {
   bool lower_sums_ = false;
 };
 
+// 1 − cos of the turn at interior point i of `line` where it is not in contact (farther out
+// than `contact`); 0 on the surface or where a neighbouring point coincides.
+double bend_in_air(const SurfaceDistance& dist, double contact, const Polyline& line, size_t i) {
+  const Vec3 a = line[i] - line[i - 1], b = line[i + 1] - line[i];
+  if (a.norm() == 0 || b.norm() == 0 || dist.query(line[i]).signed_distance <= contact) return 0;
+  return 1 - a.normalized().dot(b.normalized());
+}
+
 void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, const TightenOptions& opt,
              TightenStats& st) {
   st.max_residual = st.mean_residual = st.max_bend_off_surface = st.max_equal_tension_residual = 0;
@@ -479,30 +487,23 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
     st.min_evenness = std::min(st.min_evenness, even);
     st.mean_evenness += even / net.num_nodes();
   }
-  for (int edge = 0; edge < net.num_edges(); ++edge) {
-    const Polyline& line = net.edges[edge].polyline;
-    for (size_t i = 1; i + 1 < line.size(); ++i) {
-      if (dist.query(line[i]).signed_distance <= relax.contact()) continue;
-      const Vec3 a = line[i] - line[i - 1], b = line[i + 1] - line[i];
-      if (a.norm() == 0 || b.norm() == 0) continue;
-      const double bend = 1 - a.normalized().dot(b.normalized());
+  for (const RopeEdge& e : net.edges)
+    for (size_t i = 1; i + 1 < e.polyline.size(); ++i) {
+      const double bend = bend_in_air(dist, relax.contact(), e.polyline, i);
       st.max_bend_off_surface = std::max(st.max_bend_off_surface, bend);
       if (bend > kStraightTol) ++st.bent_points;
     }
-  }
 }
 
 // Both knots of every edge with a point that bends in mid-air.
 std::vector<int> knots_of_bent_edges(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net) {
   std::vector<int> knots;
   for (const RopeEdge& e : net.edges)
-    for (size_t i = 1; i + 1 < e.polyline.size(); ++i) {
-      const Vec3 a = e.polyline[i] - e.polyline[i - 1], b = e.polyline[i + 1] - e.polyline[i];
-      if (a.norm() == 0 || b.norm() == 0 || 1 - a.normalized().dot(b.normalized()) <= kStraightTol) continue;
-      if (dist.query(e.polyline[i]).signed_distance <= relax.contact()) continue;
-      knots.insert(knots.end(), e.ends.begin(), e.ends.end());
-      break;
-    }
+    for (size_t i = 1; i + 1 < e.polyline.size(); ++i)
+      if (bend_in_air(dist, relax.contact(), e.polyline, i) > kStraightTol) {
+        knots.insert(knots.end(), e.ends.begin(), e.ends.end());
+        break;
+      }
   return knots;
 }
 
