@@ -372,6 +372,7 @@ json result_json(const RunResult& r) {
                        {"rounds", t.rounds},                    {"knot_moves", t.knot_moves},
                        {"rejected_moves", t.rejected_moves},    {"blocked_edges", t.blocked_edges},
                        {"uncrossed_knots", t.uncrossed_knots},  {"restored_knots", t.restored_knots},
+                       {"straightened_points", t.straightened_points},
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
                        {"max_equal_tension_residual", t.max_equal_tension_residual},
                        {"tension_ratio", t.tension_ratio},      {"min_tension_evenness", t.min_evenness},

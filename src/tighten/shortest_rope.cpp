@@ -118,6 +118,59 @@ Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, do
   return bent_round_corners(distance, out, clearance);
 }
 
+double bend_in_air(const SurfaceDistance& distance, double contact, const Polyline& line, size_t i) {
+  const Vec3 a = line[i] - line[i - 1], b = line[i + 1] - line[i];
+  if (a.norm() == 0 || b.norm() == 0 || distance.query(line[i]).signed_distance <= contact) return 0;
+  return 1 - a.normalized().dot(b.normalized());
+}
+
+namespace {
+
+// Whether segment [a, b] keeps three quarters of the clearance from the object all along: the
+// shortener's own chords between points on a curved stretch of the offset surface dip into it
+// too (by s²κ/8 at spacing s), and the centre line must stay outside (validate's penetration).
+bool keeps_clearance(const SurfaceDistance& distance, const Vec3& a, const Vec3& b, double clearance) {
+  if (segment_crosses_object(distance, a, b)) return false;
+  const double floor = 0.75 * clearance;
+  const int samples = std::max(2, static_cast<int>(std::ceil((b - a).norm() / (0.25 * clearance))));
+  for (int s = 0; s <= samples; ++s)
+    if (distance.query(a + (b - a) * (static_cast<double>(s) / samples)).signed_distance < floor) return false;
+  return true;
+}
+
+// Point i moved where it is straight between its neighbours, or onto the surface; false if
+// neither keeps the clearance.
+bool straighten_point(const SurfaceDistance& distance, Polyline& line, size_t i, double clearance) {
+  const Vec3 &a = line[i - 1], &b = line[i + 1];
+  const Vec3 chord = b - a;
+  const double t = std::clamp((line[i] - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+  for (const Vec3& q : {Vec3(a + t * chord), onto_offset(distance, line[i], clearance)})
+    if (keeps_clearance(distance, a, q, clearance) && keeps_clearance(distance, q, b, clearance)) {
+      line[i] = q;
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+int straighten_in_air(const SurfaceDistance& distance, Polyline& line, double clearance, double contact, double tol) {
+  int moved = 0;
+  // A moved point may bend its neighbours in turn; a few sweeps settle it (each point's move
+  // only straightens, so the rope never lengthens).
+  for (int sweep = 0; sweep < 20; ++sweep) {
+    bool changed = false;
+    for (size_t i = 1; i + 1 < line.size(); ++i)
+      if ((line[i + 1] - line[i - 1]).norm() > 0 && bend_in_air(distance, contact, line, i) > tol &&
+          straighten_point(distance, line, i, clearance)) {
+        ++moved;
+        changed = true;
+      }
+    if (!changed) break;
+  }
+  return moved;
+}
+
 bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyline& b, double skip, double touch) {
   double sa = 0;
   for (size_t i = 1; i + 1 < a.size(); ++i) {

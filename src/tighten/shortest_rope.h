@@ -53,6 +53,17 @@ Polyline resample_rope(const SurfaceDistance& distance, const Polyline& line, do
 /// never meet.
 bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyline& b, double skip, double touch);
 
+/// 1 − cos of the turn at interior point i of `line` where it is in mid-air (farther out than
+/// `contact`); 0 on the surface or where a neighbouring point coincides.
+double bend_in_air(const SurfaceDistance& distance, double contact, const Polyline& line, size_t i);
+
+/// Straightens the points of `line` that bend by more than `tol` in mid-air, which the
+/// shortener's minimum does not have but its last touches leave: the points beside a chord
+/// bent round an edge, and a rope's two parts joined where it was uncrossed. Each such point
+/// goes onto the chord of its neighbours, or failing that onto the offset surface, where the
+/// new segments keep the clearance; repeated over its neighbours. Returns the points moved.
+int straighten_in_air(const SurfaceDistance& distance, Polyline& line, double clearance, double contact, double tol);
+
 /// Shortens `line` with its two end points fixed. Minimises the discrete Dirichlet energy
 /// Σ |p_{i+1} − p_i|², whose constrained minimisers are the evenly spaced shortest paths,
 /// by projected Newton steps: points in contact move in their tangent plane and are put back

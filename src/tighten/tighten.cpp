@@ -464,14 +464,6 @@ class KnotRelaxer {
   bool lower_sums_ = false;
 };
 
-// 1 − cos of the turn at interior point i of `line` where it is not in contact (farther out
-// than `contact`); 0 on the surface or where a neighbouring point coincides.
-double bend_in_air(const SurfaceDistance& dist, double contact, const Polyline& line, size_t i) {
-  const Vec3 a = line[i] - line[i - 1], b = line[i + 1] - line[i];
-  if (a.norm() == 0 || b.norm() == 0 || dist.query(line[i]).signed_distance <= contact) return 0;
-  return 1 - a.normalized().dot(b.normalized());
-}
-
 void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, const TightenOptions& opt,
              TightenStats& st) {
   st.max_residual = st.mean_residual = st.max_bend_off_surface = st.max_equal_tension_residual = 0;
@@ -570,6 +562,10 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
       break;
     }
   }
+  // Points the last shortenings and uncrossings left bending in mid-air (DESIGN §6: straight
+  // or on the surface), straightened before the net is measured.
+  for (RopeEdge& e : result.graph.edges)
+    st.straightened_points += straighten_in_air(dist, e.polyline, opt.rope_radius, relax.contact(), kStraightTol);
   st.length_after = result.graph.total_length();
   st.knot_moves = relax.accepted();
   st.rejected_moves = relax.rejected();

@@ -67,5 +67,58 @@ TEST(ShortestRope, RopesThatNeverMeetAgainAreLeftAlone) {
   EXPECT_EQ(b, b0);
 }
 
+// A point of a rope on the sphere `rho` from its centre, `angle` round the equator.
+Vec3 on_equator(double rho, double angle) { return rho * Vec3(std::cos(angle), std::sin(angle), 0); }
+
+TEST(ShortestRope, APointBendingInMidAirGoesOntoItsNeighboursChord) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  const double clearance = 0.01, contact = clearance + 1e-3, rho = 0.5 + clearance;
+  // A rope along the equator at its clearance with one point pulled 0.02 out: a kink in the air.
+  Polyline line;
+  for (int i = -3; i <= 3; ++i) line.push_back(on_equator(rho, 0.02 * i));
+  line[3] = on_equator(rho + 0.02, 0);
+  const double before = polyline_length(line);
+  ASSERT_GT(bend_in_air(distance, contact, line, 3), 0.02);
+  EXPECT_EQ(straighten_in_air(distance, line, clearance, contact, 0.02), 1);
+  for (size_t i = 1; i + 1 < line.size(); ++i) EXPECT_LE(bend_in_air(distance, contact, line, i), 0.02) << i;
+  // On the chord itself: straight between its neighbours.
+  EXPECT_NEAR((line[3] - line[2]).normalized().dot((line[4] - line[3]).normalized()), 1, 1e-12);
+  EXPECT_LT(polyline_length(line), before);
+  EXPECT_EQ(line.front(), on_equator(rho, -0.06));  // the ends (knots) stay
+  EXPECT_EQ(line.back(), on_equator(rho, 0.06));
+}
+
+TEST(ShortestRope, APointWhoseChordCutsTheObjectGoesOntoTheSurface) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  const double clearance = 0.02, contact = clearance + 1e-3, rho = 0.5 + clearance;
+  // Neighbours 0.4 rad apart: the chord between them comes within half the clearance of the
+  // sphere, so the lifted point between them is put back on the offset surface instead.
+  Polyline line = {on_equator(rho, -0.2), on_equator(rho + 0.05, 0), on_equator(rho, 0.2)};
+  ASSERT_GT(bend_in_air(distance, contact, line, 1), 0.02);
+  EXPECT_EQ(straighten_in_air(distance, line, clearance, contact, 0.02), 1);
+  EXPECT_NEAR(distance.query(line[1]).signed_distance, clearance, 1e-6);
+  EXPECT_EQ(bend_in_air(distance, contact, line, 1), 0);  // it bends, on the surface
+  for (int s = 0; s <= 20; ++s)
+    for (const auto& [a, b] : {std::pair(line[0], line[1]), std::pair(line[1], line[2])})
+      EXPECT_GE(distance.query(a + (b - a) * (s / 20.0)).signed_distance, 0.75 * clearance);
+  EXPECT_EQ(straighten_in_air(distance, line, clearance, contact, 0.02), 0);  // nothing left to do
+}
+
+TEST(ShortestRope, APointThatCanGoNowhereClearStaysAsItIs) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  const double clearance = 0.02, contact = clearance + 1e-3, rho = 0.5 + clearance;
+  // Neighbours a right angle apart: neither the chord nor the two chords to the surface clear it.
+  Polyline line = {on_equator(rho, -M_PI / 4), on_equator(rho + 0.3, 0), on_equator(rho, M_PI / 4)};
+  const Polyline before = line;
+  EXPECT_EQ(straighten_in_air(distance, line, clearance, contact, 0.02), 0);
+  EXPECT_EQ(line, before);
+}
+
 }  // namespace
 }  // namespace ropenet

@@ -50,7 +50,7 @@ struct RunOptions {
   long reinforcement_node_limit = 2000;
   /// A net that does not settle when tightened is chosen again, at most this many times,
   /// without the assistant curves through its unsettled knots (0 in reinforcement rounds).
-  int reselections = 5;
+  int reselections = 7;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)

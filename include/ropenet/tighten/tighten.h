@@ -64,6 +64,7 @@ struct TightenStats {
   double tension_ratio = 0;   ///< as used
   double mean_residual = 0;
   double max_bend_off_surface = 0;  ///< largest 1 − cos(turn) at a point not in contact
+  int straightened_points = 0;  ///< points left bending in mid-air, straightened at the end
   int bent_points = 0;        ///< points not in contact that turn by more than kStraightTol
   double friction = 0;        ///< as used
   double knot_size = 0;       ///< as used (unit frame)
