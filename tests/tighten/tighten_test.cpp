@@ -282,25 +282,23 @@ TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
 }
 
 // The stage writes only what validate accepts, rope points in mid-air straight included. The
-// penguin's 8th net, chosen again 7 times, balanced with its layout kept but left a rope point
-// bending in mid-air: it was written (exit 0) and validate failed it. Now it is refused, and the
-// run either ends on a net validate accepts or stops with NoNetError.
-TEST(Tighten, ANetWithARopeBendingInMidAirIsNotWritten) {
+// penguin's 8th net balances with its layout kept, but its last uncrossing left a rope turning
+// back by 160° over another rope in mid-air (and before the stage counted such points, it was
+// written and validate failed it). That point is now straightened before the net is measured,
+// and the net is written: straight in mid-air, and valid.
+TEST(Tighten, ThePenguinsNetIsWrittenWithItsRopesStraightInMidAir) {
   const std::string input = testing::mesh_path("penguin.obj");
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
-  opt.reselections = 7;
-  try {
-    const RunResult r = run_pipeline(load_input(input), input, opt);
-    ASSERT_TRUE(r.tightening.has_value());
-    EXPECT_EQ(r.tightening->bent_points, 0);
-    const std::string dir = testing::scratch_dir("tighten") + "/bent";
-    write_result_folder(r, dir);
-    const ValidationReport report = validate_result(load_result_folder(dir));
-    EXPECT_TRUE(report.ok()) << report.text();
-  } catch (const NoNetError&) {
-    SUCCEED();  // refused: nothing written
-  }
+  const RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.tightening.has_value());
+  EXPECT_EQ(r.tightening->bent_points, 0);
+  EXPECT_GE(r.tightening->straightened_points, 1);
+  EXPECT_LE(r.tightening->max_bend_off_surface, kStraightTol);
+  const std::string dir = testing::scratch_dir("tighten") + "/bent";
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
 }
 
 }  // namespace
