@@ -209,32 +209,37 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
 }
 
 // At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
-// holds may hold once the whole net slides: the `budget` closest to balance are slid, and take
-// the slid shape's figures where it holds. They go in two rounds: the closest `kFirstSlides`,
-// and the rest only if one of those held — pairs this close in residual are neighbours on the
-// same edges, and where the first did not hold none did (docs/design-notes.md). Returns how many
-// were slid; `held` counts those that hold.
+// holds may hold once the whole net slides: the closest to balance are slid, and take the slid
+// shape's figures where it holds. The closest `kFirstSlides` go first; if one of those holds,
+// the next up to `choice` are slid too, for a choice among them; if none does, the next go in
+// fours until one holds, at most `budget` in all (the table's first holding slide is the 17th:
+// pairs close in residual need not fail alike; docs/design-notes.md). Returns how many were
+// slid; `held` counts those that hold.
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
-                  double weight, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
-  constexpr size_t kFirstSlides = 2;
-  const std::vector<size_t> unheld = closest_unheld(solved, budget);
-  int slid_count = 0;
+                  double weight, int choice, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
+  constexpr size_t kFirstSlides = 2, kSlideBatch = 4;
+  const std::vector<size_t> unheld = closest_unheld(solved, std::max(budget, choice));
+  int slid_count = 0, held_here = 0;
   for (size_t from = 0; from < unheld.size();) {
-    const size_t to = from == 0 ? std::min(kFirstSlides, unheld.size()) : unheld.size();
+    const size_t to = std::min(unheld.size(), from == 0     ? kFirstSlides
+                                              : held_here > 0 ? static_cast<size_t>(choice)
+                                                              : std::min(from + kSlideBatch, static_cast<size_t>(std::max(budget, 0))));
+    if (to <= from) break;
     std::vector<const AnchorPair*> leaders;
     for (size_t k = from; k < to; ++k) leaders.push_back(pairs[unheld[k]]);
     std::vector<double> unused_ms;
     const std::vector<PairStatics> slid = solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
-    const int held_before = held;
     for (size_t k = from; k < to; ++k)
       if (slid[k - from].feasible) {
         solved[unheld[k]] = slid[k - from];
-        ++held;
+        ++held_here;
       }
     slid_count += static_cast<int>(to - from);
-    if (held == held_before) break;
+    // Past the first round, a round that held ends it (the choice is made from what holds).
+    if (held_here > 0 && from > 0) break;
     from = to;
   }
+  held += held_here;
   return slid_count;
 }
 
@@ -349,7 +354,8 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     // A net whose slides have not held at one height seldom holds slid at another.
     const bool slides_hold = st.slid_held > 0 || st.slid_pairs == 0;
     if (opt.form_finding && !any_safe && slides_hold)
-      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.threads, solved, st.slid_held);
+      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.max_slid_pairs, opt.threads,
+                                     solved, st.slid_held);
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {
       const AnchorPair* pair = pairs[i];

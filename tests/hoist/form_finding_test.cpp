@@ -275,10 +275,11 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
   const TightenedModel model = tightened("shape:cube");
   ASSERT_TRUE(model.run.net.has_value());
   HoistOptions ho = model.hoist;
-  ho.slid_pairs = 0;
+  ho.slid_pairs = ho.max_slid_pairs = 0;  // no slides
   const HoistResult stuck = model.plan(ho);
   EXPECT_EQ(stuck.stats.feasible_pairs, 0);
   ho.slid_pairs = 8;
+  ho.max_slid_pairs = 24;
   const HoistResult slid = model.plan(ho);
   ASSERT_TRUE(slid.found);
   EXPECT_TRUE(slid.plan.valid);
@@ -301,6 +302,29 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
     EXPECT_GE(loaded, p.sling_length_m[i] * (1 - 1e-9));
     EXPECT_LE(loaded, p.sling_length_m[i] * 1.05);
   }
+}
+
+// The built-in table: its top's tent pulls the rope along the slab's edge beyond friction, so no
+// pair holds unmoved or lifted, and the two pairs closest to balance do not hold slid either.
+// Pairs close in residual need not fail alike: slid on in fours, one of the next holds, safe.
+TEST(FormFinding, WhereTheFirstSlidesFailTheNextAreSlidUntilOneHolds) {
+  const TightenedModel model = tightened("shape:table");
+  ASSERT_TRUE(model.run.net.has_value());
+  HoistOptions ho = model.hoist;
+  ho.max_slid_pairs = 2;  // the first two alone
+  const HoistResult first = model.plan(ho);
+  EXPECT_EQ(first.stats.feasible_pairs, 0);
+  EXPECT_EQ(first.stats.slid_pairs, 2);
+  ho.max_slid_pairs = 24;
+  const HoistResult more = model.plan(ho);
+  ASSERT_TRUE(more.found);
+  EXPECT_GT(more.stats.slid_pairs, 2);
+  EXPECT_LE(more.stats.slid_pairs, 24);
+  EXPECT_GT(more.stats.slid_held, 0);
+  EXPECT_TRUE(more.stats.chosen_slid);
+  EXPECT_TRUE(more.plan.valid);
+  EXPECT_LE(more.stats.max_knot_residual, 1e-6);
+  EXPECT_LE(hook_imbalance(more.plan, model.run.intake.up), 1e-6 * 100 * kGravity);
 }
 
 }  // namespace

@@ -168,6 +168,24 @@ TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
   expect_written_result_valid(r, "beside");
 }
 
+// The built-in table at 100 kg: no pair holds its net unmoved or lifted (the top's tent pulls
+// the rope along the slab's edge beyond friction) and its two pairs closest to balance do not
+// hold slid; slid on in fours, one of the next does, safe, with the slings tied to the hook as
+// loaded — the plan validate accepts, with no reinforcement needed.
+TEST(Pipeline, TheTableIsHoistedFromItsSlidNet) {
+  RunOptions opt;
+  opt.mass_kg = 100;
+  opt.stop_after = Stage::kHoist;
+  const RunResult r = run_pipeline(load_input("shape:table"), "shape:table", opt);
+  ASSERT_TRUE(r.hoist.has_value() && r.hoist_stats.has_value());
+  EXPECT_TRUE(r.hoist->valid);
+  EXPECT_TRUE(r.hoist_stats->chosen_slid);
+  EXPECT_GT(r.hoist_stats->slid_pairs, 2);
+  EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
+  EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);
+  expect_written_result_valid(r, "table");
+}
+
 // Woody's net stops short of balance at a one-sided knot; chosen again without the curves near
 // it, the same knot comes back (near-copies of the curves take their place): the second net fails
 // with the same residual at the same length, and the run stops there (exit 4) instead of

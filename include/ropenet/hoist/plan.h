@@ -31,10 +31,11 @@ struct HoistOptions {
   /// where it holds: at most this many per lift height.
   int refined_pairs = 10;
   /// At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
-  /// holds, closest to balance first, are slid (the whole net on a frictionless object): at
-  /// most this many per height — and no more once that many have been slid and none held
-  /// (30–300 ms each).
+  /// holds, closest to balance first, are slid (the whole net on a frictionless object; 30–300
+  /// ms each): the first two, and up to this many in all where one of those holds ...
   int slid_pairs = 8;
+  /// ... or, where neither does, on in fours until one holds: at most this many per height.
+  int max_slid_pairs = 24;
   double rope_radius = 0.005;     ///< unit frame: contact is within this + 1e-3 of the surface
   double meters_per_unit = 1;     ///< metres per unit-frame length
   int threads = 0;                ///< for the pairs' statics (0: all cores); the plan does not depend on it
