@@ -186,6 +186,7 @@ SelectOptions select_options(const RunOptions& options, const RunResult& result)
   so.seed = options.seed;
   so.node_limit = options.selection_node_limit;
   so.excluded_curves = result.excluded_curves;
+  so.excluded_loops = result.excluded_loops;
   return so;
 }
 
@@ -263,6 +264,55 @@ std::vector<int> curves_through(const RunResult& result, const std::vector<int>&
   return through;
 }
 
+// The key loops that cross at any of `knots`: two or more loops passing within `reach` of it.
+std::vector<int> loops_crossing_at(const RunResult& result, const std::vector<int>& knots, double reach) {
+  std::vector<int> crossing;
+  for (int k : knots) {
+    std::vector<int> here;
+    for (int l = 0; l < static_cast<int>(result.loops->loops.size()); ++l)
+      if (squared_distance_to_polyline(result.net->nodes[k], result.loops->loops[l].curve.polyline()) <= reach * reach)
+        here.push_back(l);
+    if (here.size() >= 2) crossing.insert(crossing.end(), here.begin(), here.end());
+  }
+  std::sort(crossing.begin(), crossing.end());
+  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
+  return crossing;
+}
+
+// The net selected again with key loop `loop` left out too; false (and nothing left out) where
+// that net cannot be built.
+bool chosen_again_without_loop(int loop, const RunOptions& options, Progress* progress, RunResult& result) {
+  result.excluded_loops.push_back(loop);
+  try {
+    select_net(options, progress, result);
+    return true;
+  } catch (const NoNetError& e) {
+    if (progress) progress->note(std::string("the net chosen again: ") + e.what());
+    result.excluded_loops.pop_back();
+    return false;
+  }
+}
+
+// Whether a net chosen again failed as the one before: the same worst residual at the same length.
+bool comes_back_the_same(const TightenStats& now, const TightenStats& before) {
+  return std::abs(now.max_residual - before.max_residual) <= 1e-6 * now.max_residual &&
+         std::abs(now.length_after - before.length_after) <= 1e-3 * now.length_after;
+}
+
+// The net selected again without the first key loop that crosses another at one of `knots` and
+// can be left out; false (nothing left out) where there is none.
+bool chosen_again_without_a_crossing_loop(const std::vector<int>& knots, double reach, const RunOptions& options,
+                                          Progress* progress, RunResult& result) {
+  for (int l : loops_crossing_at(result, knots, reach))
+    if (std::find(result.excluded_loops.begin(), result.excluded_loops.end(), l) == result.excluded_loops.end() &&
+        chosen_again_without_loop(l, options, progress, result)) {
+      if (progress) progress->note("the net chosen again failed as the one before at a crossing of key loops: loop " +
+                                   std::to_string(l) + " left out");
+      return true;
+    }
+  return false;
+}
+
 // The net selected again with `curves` left out too; false (and nothing left out) where that net
 // cannot be built.
 bool chosen_again_without(const std::vector<int>& curves, const RunOptions& options, Progress* progress,
@@ -312,11 +362,20 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
       return;
     }
     // The same worst residual on a net of the same length: the curves left out were stand-ins
-    // for others alike, and the same knot came back; choosing again would only repeat it.
-    if (before && std::abs(t.stats.max_residual - before->max_residual) <= 1e-6 * t.stats.max_residual &&
-        std::abs(t.stats.length_after - before->length_after) <= 1e-3 * t.stats.length_after) {
-      if (progress) progress->note("the net chosen again fails as the one before: not chosen again");
-      throw NoNetError(failure + after_reselections(attempt));
+    // for others alike, and the same knot came back; choosing again would only repeat it. Where
+    // that knot is a crossing of key loops, no choice of curves moves it, but the net without
+    // one of those loops is another net.
+    if (before && comes_back_the_same(t.stats, *before)) {
+      const double reach = kKnotSizeRadii * to.rope_radius;
+      if (attempt >= options.reselections ||
+          !chosen_again_without_a_crossing_loop(t.stats.unsettled_knots, reach, options, progress, result)) {
+        if (progress) progress->note("the net chosen again fails as the one before: not chosen again");
+        throw NoNetError(failure + after_reselections(attempt));
+      }
+      before.reset();
+      result.selection->reselections = attempt + 1;
+      result.selection->excluded_curves = static_cast<int>(result.excluded_curves.size());
+      continue;
     }
     before = t.stats;
     const std::vector<int> through = curves_through(result, t.stats.unsettled_knots, kKnotSizeRadii * to.rope_radius);

@@ -555,6 +555,13 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   std::vector<char> active(nl, 1);
   SelectResult result;
   SelectStats& st = result.stats;
+  for (int l : opt.excluded_loops)
+    if (l >= 0 && l < nl && active[l]) {
+      active[l] = 0;
+      st.relaxations.push_back("left out key loop " + std::to_string(l) +
+                               " (it crosses another at a knot of an earlier net that did not settle)");
+    }
+  if (std::count(active.begin(), active.end(), 1) == 0) throw NoNetError("every key loop is left out");
   Relax relax;
   relax.k1 = opt.k1;
   size_t next_relaxation = 0;

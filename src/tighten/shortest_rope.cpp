@@ -126,12 +126,13 @@ double bend_in_air(const SurfaceDistance& distance, double contact, const Polyli
 
 namespace {
 
-// Whether segment [a, b] keeps three quarters of the clearance from the object all along: the
-// shortener's own chords between points on a curved stretch of the offset surface dip into it
-// too (by s²κ/8 at spacing s), and the centre line must stay outside (validate's penetration).
+// Whether segment [a, b] keeps half the clearance from the object all along: the shortener's
+// own chords between points on a curved stretch of the offset surface dip into it too (by s²κ/8
+// at spacing s; the chords beside woody's rim fold to 0.70 of it), and the centre line must stay
+// outside (validate's penetration).
 bool keeps_clearance(const SurfaceDistance& distance, const Vec3& a, const Vec3& b, double clearance) {
   if (segment_crosses_object(distance, a, b)) return false;
-  const double floor = 0.75 * clearance;
+  const double floor = 0.5 * clearance;
   const int samples = std::max(2, static_cast<int>(std::ceil((b - a).norm() / (0.25 * clearance))));
   for (int s = 0; s <= samples; ++s)
     if (distance.query(a + (b - a) * (static_cast<double>(s) / samples)).signed_distance < floor) return false;

@@ -8,6 +8,8 @@
 
 #include "network/detail/curve_network.h"
 #include "network/detail/digons.h"
+#include "ropenet/core/errors.h"
+#include "ropenet/core/knot_geometry.h"
 #include "report/great_circles.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
@@ -222,6 +224,34 @@ TEST(Select, K1K2SetTheDensityAtEndingLoops) {
   EXPECT_EQ(a.sel.stats.selected, 4);
   EXPECT_EQ(b.sel.stats.selected, 6);
   EXPECT_LT(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());
+}
+
+// A key loop left out from the start (the pipeline does so where two cross at a knot that no
+// choice of curves settles) takes no part in the net: no rope runs along it, and the net is
+// still one of degree 4. Leaving out every loop leaves nothing to build on.
+TEST(Select, AKeyLoopLeftOutTakesNoPartInTheNet) {
+  SelectOptions opt;
+  opt.excluded_loops = {0};
+  const Selected s = select_on("shape:sphere", opt);
+  ASSERT_GE(s.loops.loops.size(), 2u);
+  EXPECT_EQ(s.sel.active_loops[0], 0);
+  EXPECT_TRUE(relaxed(s.sel.stats, "left out key loop 0"));
+  const Polyline& left_out = s.loops.loops[0].curve.polyline();
+  int key_loop_edges = 0;
+  for (const RopeEdge& e : s.sel.graph.edges) {
+    if (e.kind != EdgeKind::kKeyLoop) continue;
+    ++key_loop_edges;
+    const Vec3 middle = point_at_arc_length(e.polyline, 0.5 * polyline_length(e.polyline));
+    EXPECT_GT(std::sqrt(squared_distance_to_polyline(middle, left_out)), 0.05);
+  }
+  EXPECT_GT(key_loop_edges, 0);  // the other loops are in it
+  std::vector<int> degree(s.sel.graph.num_nodes(), 0);
+  for (const RopeEdge& e : s.sel.graph.edges) ++degree[e.ends[0]], ++degree[e.ends[1]];
+  for (int d : degree) EXPECT_EQ(d, 4);
+
+  SelectOptions none;
+  for (int l = 0; l < static_cast<int>(s.loops.loops.size()); ++l) none.excluded_loops.push_back(l);
+  EXPECT_THROW(select_on("shape:sphere", none), NoNetError);
 }
 
 }  // namespace

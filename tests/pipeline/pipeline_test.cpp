@@ -186,22 +186,31 @@ TEST(Pipeline, TheTableIsHoistedFromItsSlidNet) {
   expect_written_result_valid(r, "table");
 }
 
-// Woody's net stops short of balance at a one-sided knot; chosen again without the curves near
-// it, the same knot comes back (near-copies of the curves take their place): the second net fails
-// with the same residual at the same length, and the run stops there (exit 4) instead of
-// choosing again four more times.
-TEST(Pipeline, ANetThatComesBackTheSameIsNotChosenAgain) {
+// Woody's net stops short of balance at a one-sided knot where two key loops cross; chosen
+// again without the curves near it, the same knot comes back (near-copies of the curves take
+// their place): the second net fails with the same residual at the same length. No choice of
+// curves moves a crossing of key loops, so the net is chosen again without one of them, and
+// that net balances and is written, which validate accepts.
+TEST(Pipeline, ANetThatComesBackTheSameAtACrossingOfKeyLoopsIsChosenWithoutOne) {
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
   const std::string woody = testing::mesh_path("woody.obj");
   LastFacts facts;
-  EXPECT_THROW(run_pipeline(load_input(woody), woody, opt, &facts), NoNetError);
-  EXPECT_NE(facts.notes.find("fails as the one before"), std::string::npos) << facts.notes;
+  const RunResult r = run_pipeline(load_input(woody), woody, opt, &facts);
+  EXPECT_NE(facts.notes.find("failed as the one before at a crossing of key loops"), std::string::npos) << facts.notes;
   size_t tightenings = 0;
   for (size_t at = facts.notes.find("rounds of knot moves"); at != std::string::npos;
        at = facts.notes.find("rounds of knot moves", at + 1))
     ++tightenings;
-  EXPECT_EQ(tightenings, 2u) << facts.notes;
+  EXPECT_GE(tightenings, 3u) << facts.notes;  // two alike, then the net without the loop
+  ASSERT_EQ(r.excluded_loops.size(), 1u);
+  ASSERT_TRUE(r.selection.has_value());
+  EXPECT_GE(r.selection->loops_left_out, 1);
+  ASSERT_TRUE(r.tightening.has_value());
+  EXPECT_TRUE(r.tightening->converged);
+  EXPECT_TRUE(r.tightening->layout_kept);
+  EXPECT_EQ(r.tightening->bent_points, 0);
+  expect_written_result_valid(r, "woody");
 }
 
 TEST(Pipeline, StageNamesRoundTrip) {

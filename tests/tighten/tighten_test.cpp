@@ -4,7 +4,9 @@
 // net yet: see docs/design-notes.md, "Tighten".)
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <string>
 
 #include "backends/cgal/cgal_backend.h"
 #include "report/great_circles.h"
@@ -224,40 +226,54 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
 }
 
-// The objects whose nets balance today (docs/benchmarks.md lists the others and why not).
-TEST(Tighten, BalancedNetsPassValidate) {
-  const std::vector<std::string> inputs = {"shape:sphere", "shape:torus", "shape:capsule", "shape:dumbbell", "shape:cube",
-                                           "shape:mug", testing::mesh_path("cube.obj"), testing::mesh_path("spot.obj"),
-                                           testing::mesh_path("torus.obj"), "shape:table",
-                                           // Touching knots, judged as one by the stage and by validate:
-                                           testing::mesh_path("hammer.obj"),
-                                           // A rope 1/20 of the mesh's triangles (the clearance floor):
-                                           testing::mesh_path("alligator.obj"),
-                                           // Loops round the inside of its holes left out by the network stage:
-                                           testing::mesh_path("3holes.off"),
-                                           // A knot that bears on the object with its thickness (a rope's
-                                           // radius beyond a rope's centre line), judged alike by validate:
-                                           testing::mesh_path("bunny.off"),
-                                           // Ropes that leave into the air over their neighbours:
-                                           testing::mesh_path("fertility.off"),
-                                           // Chosen again without the curves through knots that did not settle:
-                                           testing::mesh_path("cow.off")};
-  for (const std::string& input : inputs) {
-    SCOPED_TRACE(input);
-    RunOptions opt;
-    opt.stop_after = Stage::kTighten;
-    const RunResult r = run_pipeline(load_input(input), input, opt);
-    ASSERT_TRUE(r.tightening.has_value());
-    EXPECT_LE(r.tightening->length_after, r.tightening->length_before);
-    EXPECT_GE(r.tightening->min_evenness, r.tightening->tension_ratio);
-    ASSERT_TRUE(r.metrics.max_penetration_unit.has_value());
-    EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
-    const std::string dir = testing::scratch_dir("tighten") + "/net";
-    write_result_folder(r, dir);
-    const ValidationReport report = validate_result(load_result_folder(dir));
-    EXPECT_TRUE(report.ok()) << report.text();
-  }
+// Every built-in object and every shared model (open ones through their envelope): the net
+// written is no longer than it started, balances as a tied net with no rope slack, enters the
+// object nowhere, and validate accepts it (issue [5/8]). What each needed is in
+// docs/design-notes.md, "Tighten": touching knots judged as one (the hammer), a rope 1/20 of the
+// triangles (the alligator, woody: the clearance floor), loops round the inside of holes left out
+// (3holes), knots bearing with their thickness (the bunny), ropes leaving into the air over
+// their neighbours (fertility), nets chosen again without the curves through knots that did not
+// settle (the cow, the teapot, the armadillo, the watering can), points left bending in mid-air
+// straightened (the penguin, the knight), a key loop left out at a crossing no curve moves (woody).
+void expect_net_balanced_and_valid(const std::string& input) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const RunResult r = run_pipeline(load_input(input), input, opt);
+  ASSERT_TRUE(r.tightening.has_value());
+  EXPECT_LE(r.tightening->length_after, r.tightening->length_before);
+  EXPECT_TRUE(r.tightening->converged);
+  EXPECT_TRUE(r.tightening->layout_kept);
+  EXPECT_LE(r.tightening->max_residual, TightenOptions{}.residual_tol);
+  EXPECT_GE(r.tightening->min_evenness, r.tightening->tension_ratio);
+  EXPECT_EQ(r.tightening->bent_points, 0);
+  ASSERT_TRUE(r.metrics.max_penetration_unit.has_value());
+  EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
+  const std::string dir = testing::scratch_dir("tighten") + "/net-" + input.substr(input.find_last_of("/:") + 1);
+  write_result_folder(r, dir);
+  const ValidationReport report = validate_result(load_result_folder(dir));
+  EXPECT_TRUE(report.ok()) << report.text();
 }
+
+std::string test_name(const std::string& file) {
+  std::string n = file;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+class EveryNet : public ::testing::TestWithParam<const char*> {};
+TEST_P(EveryNet, IsBalancedAndPassesValidate) {
+  const std::string p = GetParam();
+  expect_net_balanced_and_valid(p.rfind("shape:", 0) == 0 ? p : testing::mesh_path(p));
+}
+INSTANTIATE_TEST_SUITE_P(Tightened, EveryNet,
+                         ::testing::Values("shape:sphere", "shape:cube", "shape:torus", "shape:capsule",
+                                           "shape:dumbbell", "shape:mug", "shape:table", "shape:watering_can",
+                                           "3holes.off", "alligator.obj", "armadillo.obj", "bunny.off", "cow.off",
+                                           "cube.obj", "decimated-knight.off", "fertility.off", "hammer.obj",
+                                           "penguin.obj", "sphere.obj", "spot.obj", "teapot.obj", "torus.obj",
+                                           "woody.obj"),
+                         [](const auto& info) { return test_name(info.param); });
 
 TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   // A 0.1 mm rope on the built-in dumbbell is 1/400 of its triangles: drawn at its radius, every

@@ -36,6 +36,9 @@ struct SelectOptions {
   /// Assistant curves (trace indices) the program may not choose: those through knots of an
   /// earlier net that did not tighten (pipeline, "A net chosen again").
   std::vector<int> excluded_curves;
+  /// Key loops (indices) left out of the net from the start: one of two crossing at a knot of
+  /// an earlier net that no choice of curves settles (pipeline, "A net chosen again").
+  std::vector<int> excluded_loops;
 };
 
 struct SelectStats {
