@@ -26,9 +26,10 @@ namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 
 constexpr int kNewtonSteps = 200;
-// Over all of a slide's rounds: the boxes' slides that hold take 60–130; the ones that take
-// more have not held (a net whose frictionless slide does not settle).
-constexpr int kSlideSteps = 250;
+// Over all of a slide's rounds: the boxes' slides that hold take 60–130, the table's 249; the
+// others measured stall well short of balance (a frictionless slide that does not settle), and
+// 500 steps settle none of the table's more. 300 leaves the table a margin.
+constexpr int kSlideSteps = 300;
 // Newton may stall short of its tolerance; that close, the QP on the found geometry settles
 // the last digits (or says the pair does not hold).
 constexpr double kStalled = 100;
