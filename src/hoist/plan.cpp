@@ -219,11 +219,16 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
                   double weight, int choice, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
   constexpr size_t kFirstSlides = 2, kSlideBatch = 4;
   const std::vector<size_t> unheld = closest_unheld(solved, std::max(budget, choice));
+  const size_t most = std::max(budget, 0);
   int slid_count = 0, held_here = 0;
+  // Where the next round of slides ends: the first two; after a hold, up to `choice` in all;
+  // while none has held, four more, up to `budget`.
+  const auto round_end = [&](size_t from) {
+    const size_t end = from == 0 ? kFirstSlides : held_here > 0 ? static_cast<size_t>(choice) : std::min(from + kSlideBatch, most);
+    return std::min(end, unheld.size());
+  };
   for (size_t from = 0; from < unheld.size();) {
-    const size_t to = std::min(unheld.size(), from == 0     ? kFirstSlides
-                                              : held_here > 0 ? static_cast<size_t>(choice)
-                                                              : std::min(from + kSlideBatch, static_cast<size_t>(std::max(budget, 0))));
+    const size_t to = round_end(from);
     if (to <= from) break;
     std::vector<const AnchorPair*> leaders;
     for (size_t k = from; k < to; ++k) leaders.push_back(pairs[unheld[k]]);
