@@ -279,16 +279,18 @@ std::vector<int> loops_crossing_at(const RunResult& result, const std::vector<in
   return crossing;
 }
 
-// The net selected again with key loop `loop` left out too; false (and nothing left out) where
-// that net cannot be built.
-bool chosen_again_without_loop(int loop, const RunOptions& options, Progress* progress, RunResult& result) {
-  result.excluded_loops.push_back(loop);
+// The net selected again with `items` added to the left-out list `left_out` (the curves or the
+// key loops of `result`); false (and nothing added) where that net cannot be built.
+bool chosen_again_leaving_out(std::vector<int>& left_out, const std::vector<int>& items, const RunOptions& options,
+                              Progress* progress, RunResult& result) {
+  const size_t before = left_out.size();
+  left_out.insert(left_out.end(), items.begin(), items.end());
   try {
     select_net(options, progress, result);
     return true;
   } catch (const NoNetError& e) {
     if (progress) progress->note(std::string("the net chosen again: ") + e.what());
-    result.excluded_loops.pop_back();
+    left_out.resize(before);
     return false;
   }
 }
@@ -305,28 +307,12 @@ bool chosen_again_without_a_crossing_loop(const std::vector<int>& knots, double 
                                           Progress* progress, RunResult& result) {
   for (int l : loops_crossing_at(result, knots, reach))
     if (std::find(result.excluded_loops.begin(), result.excluded_loops.end(), l) == result.excluded_loops.end() &&
-        chosen_again_without_loop(l, options, progress, result)) {
+        chosen_again_leaving_out(result.excluded_loops, {l}, options, progress, result)) {
       if (progress) progress->note("the net chosen again failed as the one before at a crossing of key loops: loop " +
                                    std::to_string(l) + " left out");
       return true;
     }
   return false;
-}
-
-// The net selected again with `curves` left out too; false (and nothing left out) where that net
-// cannot be built.
-bool chosen_again_without(const std::vector<int>& curves, const RunOptions& options, Progress* progress,
-                          RunResult& result) {
-  const size_t before = result.excluded_curves.size();
-  result.excluded_curves.insert(result.excluded_curves.end(), curves.begin(), curves.end());
-  try {
-    select_net(options, progress, result);
-    return true;
-  } catch (const NoNetError& e) {
-    if (progress) progress->note(std::string("the net chosen again: ") + e.what());
-    result.excluded_curves.resize(before);
-    return false;
-  }
 }
 
 void tell_tightening(const TightenStats& st, Progress* progress) {
@@ -353,6 +339,7 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
   to.rope_radius = rope_clearance_unit(result.intake, options);
   to.friction = options.friction;
   std::optional<TightenStats> before;
+  const double reach = kKnotSizeRadii * to.rope_radius;  // of a knot: the curves and loops through it
   for (int attempt = 0;; ++attempt) {
     TightenResult t = tighten_net(result.intake.surface, *result.net, to);
     tell_tightening(t.stats, progress);
@@ -366,7 +353,6 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
     // that knot is a crossing of key loops, no choice of curves moves it, but the net without
     // one of those loops is another net.
     if (before && comes_back_the_same(t.stats, *before)) {
-      const double reach = kKnotSizeRadii * to.rope_radius;
       if (attempt >= options.reselections ||
           !chosen_again_without_a_crossing_loop(t.stats.unsettled_knots, reach, options, progress, result)) {
         if (progress) progress->note("the net chosen again fails as the one before: not chosen again");
@@ -378,7 +364,7 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
       continue;
     }
     before = t.stats;
-    const std::vector<int> through = curves_through(result, t.stats.unsettled_knots, kKnotSizeRadii * to.rope_radius);
+    const std::vector<int> through = curves_through(result, t.stats.unsettled_knots, reach);
     if (attempt >= options.reselections || through.empty()) {
       if (progress && through.empty()) progress->note("no assistant curve passes the unsettled knots");
       throw NoNetError(failure + after_reselections(attempt));
@@ -388,9 +374,9 @@ void tighten_stage(const RunOptions& options, Progress* progress, RunResult& res
                      std::to_string(through.size()) + " curves through its " +
                      std::to_string(t.stats.unsettled_knots.size()) + " unsettled knots");
     // Where the net chosen without them all cannot be built, without each alone (the first few).
-    bool chosen = chosen_again_without(through, options, progress, result);
+    bool chosen = chosen_again_leaving_out(result.excluded_curves, through, options, progress, result);
     for (size_t i = 0; !chosen && through.size() > 1 && i < std::min<size_t>(through.size(), 3); ++i)
-      chosen = chosen_again_without({through[i]}, options, progress, result);
+      chosen = chosen_again_leaving_out(result.excluded_curves, {through[i]}, options, progress, result);
     if (!chosen) throw NoNetError(failure + after_reselections(attempt));
     result.selection->reselections = attempt + 1;
     result.selection->excluded_curves = static_cast<int>(result.excluded_curves.size());

@@ -140,10 +140,11 @@ bool keeps_clearance(const SurfaceDistance& distance, const Vec3& a, const Vec3&
 }
 
 // Point i moved where it is straight between its neighbours, or onto the surface; false if
-// neither keeps the clearance.
+// neither keeps the clearance (or its neighbours coincide: no chord).
 bool straighten_point(const SurfaceDistance& distance, Polyline& line, size_t i, double clearance) {
   const Vec3 &a = line[i - 1], &b = line[i + 1];
   const Vec3 chord = b - a;
+  if (chord.squaredNorm() == 0) return false;
   const double t = std::clamp((line[i] - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
   for (const Vec3& q : {Vec3(a + t * chord), onto_offset(distance, line[i], clearance)})
     if (keeps_clearance(distance, a, q, clearance) && keeps_clearance(distance, q, b, clearance)) {
@@ -162,8 +163,7 @@ int straighten_in_air(const SurfaceDistance& distance, Polyline& line, double cl
   for (int sweep = 0; sweep < 20; ++sweep) {
     bool changed = false;
     for (size_t i = 1; i + 1 < line.size(); ++i)
-      if ((line[i + 1] - line[i - 1]).norm() > 0 && bend_in_air(distance, contact, line, i) > tol &&
-          straighten_point(distance, line, i, clearance)) {
+      if (bend_in_air(distance, contact, line, i) > tol && straighten_point(distance, line, i, clearance)) {
         ++moved;
         changed = true;
       }
