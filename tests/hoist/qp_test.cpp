@@ -226,6 +226,20 @@ TEST(SolveQp, APhaseOneShortOfItsLastDigitsStillDecidesAClearCase) {
   EXPECT_NE(solve_qp(make_qp(B, vec({1}), vec({1, 1}), vec({0, 0})), options).status, QpStatus::kInfeasible);
 }
 
+TEST(SolveQp, APhaseOneShortOfItsLastDigitsDecidesAResidualFarAboveItsError) {
+  // x₁ = 1 and x₁ + 10⁻³ x₂ = 1 − 4·10⁻⁴ (x₂ would have to be −0.4): a least residual between
+  // 10⁻⁴ and 10⁻³, below the clear-case residual, yet a hundred times the error phase 1 reaches
+  // long before it stalls (as the knight's statics did, creeping to the iteration limit).
+  MatrixXd A(2, 2);
+  A << 1, 0, 1, 1e-3;
+  QpOptions options;
+  options.tolerance = 1e-30;
+  const QpResult r = solve_qp(make_qp(A, vec({1, 1 - 4e-4}), vec({1, 1}), vec({0, 0})), options);
+  EXPECT_EQ(r.status, QpStatus::kInfeasible);
+  EXPECT_GT(r.equality_residual, 1e-4);
+  EXPECT_LT(r.equality_residual, 1e-3);
+}
+
 TEST(SolveQp, ContradictoryDuplicateRowsAreInfeasible) {
   MatrixXd A(2, 2);
   A << 1, 1, 1, 1;

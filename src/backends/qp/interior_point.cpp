@@ -67,8 +67,9 @@ constexpr double kBlowUp = 1e6;               // error this far above the best: 
 constexpr double kNearlyConverged = 100;      // × tolerance: converged as far as rounding lets
 constexpr int kPatience = 5;                  // iterations without halving such an error: stop
 constexpr double kVerdictError = 1e-5;        // phase 1 this close decides ...
-constexpr double kClearlyInfeasible = 1e-3;   // ... a residual this large (relative to max |b|)
-constexpr double kNearlyFeasible = 1e-4;      // elastic residual below this: try a larger ρ first
+constexpr double kClearlyInfeasible = 1e-3;   // ... a residual this large (relative to max |b|),
+constexpr double kVerdictMargin = 100;        // ... or this many times its error, and at least
+constexpr double kNearlyFeasible = 1e-4;      // this (elastic residual below it: try a larger ρ first)
 
 double pow2_near(double s) { return std::exp2(std::round(std::log2(s))); }
 double max_abs(const VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
@@ -388,7 +389,11 @@ double optimality_error(const Phase& p, const Iterate& it, const Residuals& r) {
 /// optimality_error): when rounding takes over near the end, later iterates can get worse.
 /// `row_weight` (phase 1 only): the factor per row that turns a scaled residual of A x = b into
 /// the caller's relative one; once the run is within kVerdictError of optimal and that exceeds
-/// kClearlyInfeasible, the verdict is clear and the run stops there.
+/// kClearlyInfeasible, or kVerdictMargin times the error (the least residual is short of the
+/// iterate's by about the error at most) and kNearlyFeasible, the verdict is clear and the run
+/// stops there. (A degenerate phase 1 can creep on to the iteration limit at errors of 1e-7
+/// with residuals of 1e-4–1e-3: 43 of the knight's 500 statics gave no verdict so, after 335
+/// iterations each.)
 PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& options,
                        const VectorXd* row_weight = nullptr) {
   PhaseOutcome out;
@@ -416,7 +421,8 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     if (error <= options.tolerance) return stop(PhaseEnd::kConverged);
     if (row_weight && error <= kVerdictError) {
       const VectorXd unmet = (*p.A * it.v.head(p.n()) - *p.b).cwiseProduct(*row_weight);
-      if (max_abs(unmet) >= kClearlyInfeasible) return stop(PhaseEnd::kClearlyInfeasible);
+      if (max_abs(unmet) >= std::max(kNearlyFeasible, std::min(kClearlyInfeasible, kVerdictMargin * error)))
+        return stop(PhaseEnd::kClearlyInfeasible);
     }
     if (max_abs(it.v) > kDivergence) return stop(PhaseEnd::kDiverged);
     if (k >= options.max_iterations) return stop(PhaseEnd::kIterationLimit);
