@@ -143,6 +143,28 @@ void BM_PairStaticsWithModel(benchmark::State& state) {
 }
 BENCHMARK(BM_PairStaticsWithModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Points a rope's clearance off the sphere's surface (one per vertex, along its normal), as
+// the tightening and the slides query them.
+std::vector<Vec3> points_near_the_surface(const TriMesh& m) {
+  std::vector<Vec3> normal(m.num_vertices(), Vec3::Zero());
+  for (int f = 0; f < m.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) normal[m.F(f, k)] += face_normal_scaled(m, f);
+  std::vector<Vec3> out;
+  for (int v = 0; v < m.num_vertices(); ++v) out.push_back(m.vertex(v) + 0.005 * normal[v].normalized());
+  return out;
+}
+
+// One signed-distance query (the closest point, its pseudo-normal, the sign).
+void BM_DistanceQuery(benchmark::State& state) {
+  const Input& in = input();
+  const SurfaceDistance dist(in.run.intake.surface);
+  const std::vector<Vec3> points = points_near_the_surface(in.run.intake.surface);
+  size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(dist.query(points[k++ % points.size()]));
+  state.counters["faces"] = in.run.intake.surface.num_faces();
+}
+BENCHMARK(BM_DistanceQuery)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

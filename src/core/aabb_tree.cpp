@@ -51,6 +51,9 @@ TriangleTree::TriangleTree(const TriMesh& mesh) : mesh_(mesh) {
     centroids[f] = (mesh_.corner(f, 0) + mesh_.corner(f, 1) + mesh_.corner(f, 2)) / 3.0;
   nodes_.reserve(2 * std::max(1, nf / kLeafSize) + 2);
   build(0, nf, centroids);
+  corners_.resize(nf);
+  for (int i = 0; i < nf; ++i)
+    for (int k = 0; k < 3; ++k) corners_[i][k] = mesh_.corner(order_[i], k);
   build_caps(0);
 }
 
@@ -152,8 +155,8 @@ double TriangleTree::winding_rec(int n, const Vec3& p) const {
   if (node.left < 0) {
     double sum = 0;
     for (int i = node.first; i < node.first + node.count; ++i) {
-      const int f = order_[i];
-      sum += solid_angle(mesh_.corner(f, 0), mesh_.corner(f, 1), mesh_.corner(f, 2), p);
+      const std::array<Vec3, 3>& t = corners_[i];
+      sum += solid_angle(t[0], t[1], t[2], p);
     }
     return sum;
   }
@@ -170,8 +173,8 @@ void TriangleTree::closest_rec(int n, const Vec3& p, Closest& best) const {
   if (node.left < 0) {
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
-      const Vec3 q = closest_point_on_triangle(p, mesh_.corner(f, 0), mesh_.corner(f, 1),
-                                               mesh_.corner(f, 2));
+      const std::array<Vec3, 3>& t = corners_[i];
+      const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);
       const double d2 = (q - p).squaredNorm();
       if (d2 < best.squared_distance || (d2 == best.squared_distance && f < best.face)) {
         best = {f, q, d2};
@@ -199,9 +202,9 @@ void TriangleTree::within_rec(int n, const Vec3& p, double r2, std::vector<int>&
   if (node.box.squared_distance(p) > r2) return;
   if (node.left < 0) {
     for (int i = node.first; i < node.first + node.count; ++i) {
-      const int f = order_[i];
-      const Vec3 q = closest_point_on_triangle(p, mesh_.corner(f, 0), mesh_.corner(f, 1), mesh_.corner(f, 2));
-      if ((q - p).squaredNorm() <= r2) out.push_back(f);
+      const std::array<Vec3, 3>& t = corners_[i];
+      const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);
+      if ((q - p).squaredNorm() <= r2) out.push_back(order_[i]);
     }
     return;
   }
@@ -275,8 +278,8 @@ std::optional<TriangleTree::Hit> TriangleTree::first_intersection(const Vec3& a,
     }
     for (int i = node.first; i < node.first + node.count; ++i) {
       const int f = order_[i];
-      const double t = segment_triangle(a, d, mesh_.corner(f, 0), mesh_.corner(f, 1),
-                                        mesh_.corner(f, 2));
+      const std::array<Vec3, 3>& c = corners_[i];
+      const double t = segment_triangle(a, d, c[0], c[1], c[2]);
       if (t >= 0 && (!best || t < best->t || (t == best->t && f < best->face))) best = Hit{f, t};
     }
   }

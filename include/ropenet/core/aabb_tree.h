@@ -3,6 +3,7 @@
 // Plain C++ and Eigen, so validation and later stages need no CGAL for these queries.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -60,6 +61,7 @@ class TriangleTree {
 
   TriMesh mesh_;
   std::vector<int> order_;
+  std::vector<std::array<Vec3, 3>> corners_;  ///< of face order_[i], at i: a leaf's, side by side
   std::vector<Node> nodes_;
   std::vector<std::array<int, 2>> caps_;  ///< boundary half-edges (a, b) per node range
 };
