@@ -130,6 +130,28 @@ std::string default_out(const std::string& mesh) {
   return "out/" + fs::path(mesh).stem().string();
 }
 
+// Why the plan is invalid: no pair holds the net at all (and where the closest lets it slip),
+// or every pair that holds overloads a rope.
+std::string why_no_safe_plan(const RunResult& result) {
+  const HoistStats* st = result.hoist_stats ? &*result.hoist_stats : nullptr;
+  if (st && st->solved_pairs == 0)
+    return "no anchor pair on the net meets the rigging rules at any lift height tried (two anchors across the "
+           "plumb line through the centre of gravity, slings 45-60 degrees to the horizontal)";
+  if (!st || !st->none_held)
+    return "no hoisting plan keeps every edge under the " + result.hoist->material.name + " limit";
+  const Vec3 at = result.intake.frame.to_model(st->closest_slip_point);
+  char where[160];
+  std::snprintf(where, sizeof where, "%s at (%.4g, %.4g, %.4g)",
+                st->closest_slip_knot >= 0 ? ("knot " + std::to_string(st->closest_slip_knot)).c_str() : "the rope",
+                at.x(), at.y(), at.z());
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "no anchor pair holds the net: of the %d solved, the closest leaves %.2g %% of the weight unbalanced, "
+                "the most at %s (the net would slip there)",
+                st->solved_pairs, 100 * st->closest_residual, where);
+  return text;
+}
+
 int do_run(const RunArgs& a, const CLI::App* cmd) {
   const RunOptions options = finish_options(a, cmd);
   const std::string out = a.out.empty() ? default_out(a.mesh) : a.out;
@@ -138,8 +160,8 @@ int do_run(const RunArgs& a, const CLI::App* cmd) {
   const RunResult result = run_pipeline(raw, a.mesh, options, &progress);
   write_result_folder(result, out);
   if (result.hoist && !result.hoist->valid) {
-    std::fprintf(stderr, "ropenet: error: no hoisting plan keeps every edge under the %s limit; net written to %s, "
-                 "plan marked invalid\n", result.hoist->material.name.c_str(), out.c_str());
+    std::fprintf(stderr, "ropenet: error: %s; net written to %s, plan marked invalid\n", why_no_safe_plan(result).c_str(),
+                 out.c_str());
     return static_cast<int>(ExitCode::kNoSafeHoist);
   }
   if (a.quiet) return 0;

@@ -30,6 +30,10 @@ constexpr int kNewtonSteps = 200;
 // others measured stall well short of balance (a frictionless slide that does not settle), and
 // 500 steps settle none of the table's more. 300 leaves the table a margin.
 constexpr int kSlideSteps = 300;
+// A slide whose residual has not halved in this many Newton steps of a round is stalled: it
+// gives up there. Of the table's 18 slides and the teapot's 24 none that settled went so long
+// without halving; those that did not settle spent 35–60 % of their steps after it.
+constexpr int kSlidePatience = 100;
 // Newton may stall short of its tolerance; that close, the QP on the found geometry settles
 // the last digits (or says the pair does not hold).
 constexpr double kStalled = 100;
@@ -235,10 +239,14 @@ double largest_reduced(const Sliding& s, const Eigen::VectorXd& v) {
 // Damped Newton on Π over the moving nodes, in the reduced unknowns (3 for a node off the
 // object, 2 for one held on it); true once every node balances along the surface (on it) or
 // wholly (off it) within `tolerance`, or stalls within kStalled of it — also after `budget`
-// steps if `stall_at_budget_holds`.
+// steps if `stall_at_budget_holds`. With a `patience`, false once the largest residual has not
+// halved for that many steps. `least` (if given): the least largest residual met.
 bool damped_newton(const Problem& p, Sliding& s, double tolerance, double max_step, std::vector<Vec3>& x, int& steps,
-                   int budget, bool stall_at_budget_holds) {
+                   int budget, bool stall_at_budget_holds, int patience = 0, double* least = nullptr) {
   const int last = steps + budget;
+  double halved_to = INFINITY;  // the residual when it last halved, at step `halved_at`
+  int halved_at = steps;
+  if (least) *least = INFINITY;
   Eigen::SimplicialLDLT<SpMat> ldlt;
   Eigen::VectorXd g;
   SpMat h;
@@ -253,7 +261,10 @@ bool damped_newton(const Problem& p, Sliding& s, double tolerance, double max_st
     gradient_and_hessian(p, x, g, h);
     const Eigen::VectorXd gr = t.transpose() * g;
     const double worst = largest_reduced(s, gr);
+    if (least) *least = std::min(*least, worst);
     if (worst <= tolerance) return true;
+    if (worst < 0.5 * halved_to) halved_to = worst, halved_at = steps;
+    if (patience > 0 && steps - halved_at > patience) return false;
     ++steps;
     SpMat hr = t.transpose() * h * t;
     for (int k = 0; k < s.columns; ++k) hr.coeffRef(k, k) += damping;
@@ -318,8 +329,13 @@ bool slide(Problem& p, const FormFindingOptions& opt, double tolerance, const st
   };
   bool balanced = false;
   for (st.rounds = 0; st.rounds < opt.max_rounds; ++st.rounds) {
-    balanced = damped_newton(p, s, tolerance, opt.step, positions, st.newton_steps, kSlideSteps - st.newton_steps, false);
-    if (!balanced) break;
+    double least = 0;
+    balanced = damped_newton(p, s, tolerance, opt.step, positions, st.newton_steps, kSlideSteps - st.newton_steps, false,
+                             kSlidePatience, &least);
+    if (!balanced) {
+      st.stalled_at = std::isfinite(least) ? least : 0;
+      break;
+    }
     bool changed = false;
     for (size_t i = 0; i < n; ++i) {
       if (p.row[i] < 0) continue;

@@ -24,6 +24,10 @@ double top_of(const TriMesh& surface, const Vec3& up) {
   return top;
 }
 
+double seconds_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
 double rope_area(double diameter_m) { return M_PI * diameter_m * diameter_m / 4; }
 
 // Σ stress × length over the edges (eq. 13), in Pa·m.
@@ -208,6 +212,20 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
   return refined;
 }
 
+// Slides that stalled at one floor, the same to 1 %: a mechanism of the net that no pair's
+// slide gets past (all 24 of the teapot's stalled at 0.06 W; the table's first two, at 0.02 and
+// 0.05 W, did not, and its 17th held).
+bool stalled_alike(const std::vector<PairStatics>& slid) {
+  constexpr double kSameFloor = 0.01;
+  double lo = INFINITY, hi = 0;
+  for (const PairStatics& s : slid) {
+    if (s.slide_stalled_at <= 0) return false;
+    lo = std::min(lo, s.slide_stalled_at);
+    hi = std::max(hi, s.slide_stalled_at);
+  }
+  return slid.size() >= 2 && hi <= (1 + kSameFloor) * lo;
+}
+
 // At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
 // holds may hold once the whole net slides: the closest to balance are slid, and take the slid
 // shape's figures where it holds. The closest `kFirstSlides` go first; if one of those holds,
@@ -242,6 +260,7 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
     slid_count += static_cast<int>(to - from);
     // Past the first round, a round that held ends it (the choice is made from what holds).
     if (held_here > 0 && from > 0) break;
+    if (held_here == 0 && from == 0 && stalled_alike(slid)) break;
     from = to;
   }
   held += held_here;
@@ -335,6 +354,13 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
   std::vector<double> pair_ms;
   double solving_seconds = 0;
   Best best;
+  // The unheld pair closest to balance (where none holds, the report says where it slips).
+  struct Slip {
+    double residual;
+    Vec3 point;
+    int knot;
+  };
+  std::optional<Slip> closest_slip;
   for (double h : heights) {
     st.heights_tried.push_back(h);
     const Vec3 lift = cog + (top + h - cog.dot(up)) * up;
@@ -347,12 +373,18 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<double> ms;
     std::vector<PairStatics> solved = solve_pairs(model, pairs, FormFind::kNever, lift, up, weight, opt.threads, ms);
+    const auto t1 = std::chrono::steady_clock::now();
+    st.unmoved_seconds += seconds_between(t0, t1);
     if (opt.form_finding)
       st.form_found_pairs +=
           lift_leaders(model, pairs, lift, up, weight, opt.max_pairs_form_found - st.form_found_pairs, opt.threads, solved, ms);
-    solving_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t2 = std::chrono::steady_clock::now();
+    st.lifted_seconds += seconds_between(t1, t2);
+    solving_seconds += seconds_between(t0, t2);
     pair_ms.insert(pair_ms.end(), ms.begin(), ms.end());
     if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
+    const auto t3 = std::chrono::steady_clock::now();
+    st.refined_seconds += seconds_between(t2, t3);
     const bool any_safe = std::any_of(solved.begin(), solved.end(), [&](const PairStatics& s) {
       return s.feasible && rank_of(s, model, area, *material, opt).safe;
     });
@@ -361,12 +393,16 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     if (opt.form_finding && !any_safe && slides_hold)
       st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.max_slid_pairs, opt.threads,
                                      solved, st.slid_held);
+    st.slid_seconds += seconds_between(t3, std::chrono::steady_clock::now());
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {
       const AnchorPair* pair = pairs[i];
       PairStatics& s = solved[i];
       ++st.solved_pairs;
-      if (!s.feasible) continue;
+      if (!s.feasible) {
+        if (!closest_slip || s.max_residual < closest_slip->residual) closest_slip = Slip{s.max_residual, s.slip_point, s.slip_knot};
+        continue;
+      }
       ++st.feasible_pairs;
       const Rank r = rank_of(s, model, area, *material, opt);
       st.safe_pairs += r.safe;
@@ -384,7 +420,10 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
   if (result.found && best.statics.on_found_form) {
     const double tilt = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
     const FormFind net = best.statics.slid ? FormFind::kSlide : FormFind::kLifted;
-    if (level_hook(model, *best.pair, result.plan.lift_point, up, weight, cog, area, *material, net, best.statics)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool leveled = level_hook(model, *best.pair, result.plan.lift_point, up, weight, cog, area, *material, net, best.statics);
+    st.leveled_seconds = seconds_between(t0, std::chrono::steady_clock::now());
+    if (leveled) {
       best.safe = is_safe(best.statics, area, *material);
       fill_plan(result.plan, best, *material, opt);
       result.plan.unleveled_tilt_deg = tilt;
@@ -401,6 +440,12 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     result.plan.material.name = material->name;
     result.plan.material.diameter_m = opt.rope_diameter_m;
     result.plan.material.yield_pa = material->stress_limit_pa;
+  }
+  if (st.feasible_pairs == 0 && closest_slip) {
+    st.none_held = true;
+    st.closest_residual = closest_slip->residual / std::max(weight, 1e-12);
+    st.closest_slip_point = closest_slip->point;
+    st.closest_slip_knot = closest_slip->knot;
   }
   if (!pair_ms.empty()) {
     std::vector<double> sorted = pair_ms;

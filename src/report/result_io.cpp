@@ -137,8 +137,8 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
   return out;
 }
 
-json hoist_stats_json(const HoistStats& s) {
-  return {{"heights_tried_unit", s.heights_tried},
+json hoist_stats_json(const HoistStats& s, const Frame& frame) {
+  json out = {{"heights_tried_unit", s.heights_tried},
           {"lift_height_unit", s.lift_height},
           {"samples", s.samples},
           {"candidate_anchors", s.candidate_anchors},
@@ -160,7 +160,19 @@ json hoist_stats_json(const HoistStats& s) {
           {"max_knot_residual_rel", s.max_knot_residual},
           {"chosen_form_found", s.chosen_form_found},
           {"stress_sum_pa_m", s.stress_sum},
-          {"seconds", s.seconds}};
+          {"seconds", s.seconds},
+          {"phase_seconds",
+           {{"unmoved", s.unmoved_seconds},
+            {"lifted", s.lifted_seconds},
+            {"refined", s.refined_seconds},
+            {"slid", s.slid_seconds},
+            {"leveled", s.leveled_seconds}}}};
+  // Where no pair holds, where the closest comes nearest and what slips there.
+  if (s.none_held)
+    out["closest_unheld"] = {{"residual_rel", s.closest_residual},
+                             {"slips_at", vec(frame.to_model(s.closest_slip_point))},
+                             {"knot", s.closest_slip_knot}};
+  return out;
 }
 
 json key_loops_json(const KeyLoopsResult& loops, const Frame& frame) {
@@ -357,7 +369,7 @@ json result_json(const RunResult& r) {
   if (r.net) add_net_json(j, *r.net, frame);
   if (r.hoist) {
     j["hoist"] = hoist_json(*r.hoist, frame);
-    if (r.hoist_stats) j["hoist"]["planning"] = hoist_stats_json(*r.hoist_stats);
+    if (r.hoist_stats) j["hoist"]["planning"] = hoist_stats_json(*r.hoist_stats, frame);
   }
   j["metrics"] = metrics_json(r);
   if (r.loops) {

@@ -194,6 +194,38 @@ TEST(FormFinding, ALoopRoundABoxSlidesIntoATentWithOneTension) {
   EXPECT_EQ(s.tension[3], s.tension[4]);  // a symmetric tent
 }
 
+// A rope lying loose on the box's top, pulled up at its middle, is tied to nothing: on the
+// frictionless box the slide carries it up after the hook and never balances. The slide says
+// so, and at what residual it stalled (the floor the planner compares between slides).
+TEST(FormFinding, ASlideThatCannotSettleSaysWhereItStalled) {
+  const TriMesh box = unit_box();
+  const SurfaceDistance distance(box);
+  const double c = 0.005, weight = 500;
+  CableNetwork net;
+  std::vector<Vec3> x;
+  for (int k = -4; k <= 4; ++k) {
+    CableNode node;
+    node.reactions = friction_pyramid(Vec3::UnitZ(), 0.3, Vec3::UnitX());
+    net.nodes.push_back(node);
+    x.push_back(Vec3(0.1 * k, 0, 0.5 + c));
+  }
+  CableNode hook;
+  hook.load = Vec3(0, 0, weight);
+  net.nodes.push_back(hook);
+  x.push_back(Vec3(0, 0, 0.9));
+  std::vector<double> rest;
+  for (int k = 0; k + 1 < 9; ++k) add_member(net, rest, x, k, k + 1);
+  add_member(net, rest, x, 4, 9);
+  detail::FormFindingOptions opt;
+  opt.axial_stiffness = 2e5;
+  opt.clearance = c;
+  opt.sliding = true;
+  detail::FormFindingStats stats;
+  EXPECT_FALSE(detail::find_lifted_form(distance, opt, rest, net, x, &stats));
+  EXPECT_GT(stats.stalled_at, 0.0);
+  EXPECT_TRUE(std::isfinite(stats.stalled_at));
+}
+
 // A model run up to tightening, and the hoist options its rope's clearance asks for.
 struct TightenedModel {
   RunResult run;

@@ -7,6 +7,7 @@
 
 #include "intake/detail/shape_revolve.h"
 #include "ropenet/core/errors.h"
+#include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/cable_statics.h"
 #include "ropenet/hoist/candidates.h"
@@ -182,6 +183,66 @@ TEST(HoistPlan, ASymmetricNetOnASphereHasSymmetricTensions) {
   EXPECT_LE(s.max_residual, 1e-6 * weight);
   // The loaded meridians carry the weight down under the sphere; none is slack.
   EXPECT_GT(s.edge_max_tension[0], 0.1 * weight);
+}
+
+// Points on the sphere of radius r along the great circle from a to b (both on it).
+void add_arc(Polyline& line, const Vec3& a, const Vec3& b, double r, int steps) {
+  for (int i = line.empty() ? 0 : 1; i <= steps; ++i) {
+    const double t = static_cast<double>(i) / steps;
+    line.push_back(r * ((1 - t) * a + t * b).normalized());
+  }
+}
+
+// How far p is from the nearest point of the net's ropes.
+double distance_to_net(const RopeGraph& net, const Vec3& p) {
+  double d = 1e300;
+  for (const RopeEdge& e : net.edges)
+    for (const Vec3& q : e.polyline) d = std::min(d, (q - p).norm());
+  return d;
+}
+
+// The symmetric net of the test above with every meridian kinked sideways at the equator, on a
+// frictionless sphere: there each rope turns 40° along the surface, which nothing holds, and
+// every anchor (above the centre of gravity) has a kinked rope below it. No pair can hold that
+// net; the statics says so, and says where the largest imbalance is.
+TEST(HoistPlan, ANetThatSlipsIsReportedWhereItSlips) {
+  const TriMesh sphere = uv_sphere(128);
+  const double r = 0.5 + 0.005;
+  // The top knot a little off the pole, so that the ropes do not lie in vertical planes through
+  // the centre of gravity (where the planner's plane crossings would be rounding).
+  const Vec3 north = r * Vec3(0.1, 0.12, 1).normalized(), south(0, 0, -r);
+  RopeGraph net;
+  net.nodes = {north, south};
+  for (int m = 0; m < 4; ++m) {
+    const double az = m * M_PI / 2;
+    RopeEdge e;
+    e.ends = {0, 1};
+    const Vec3 equator(r * std::cos(az), r * std::sin(az), 0), turned(r * std::cos(az + 0.7), r * std::sin(az + 0.7), 0);
+    add_arc(e.polyline, north, equator, r, 100);
+    add_arc(e.polyline, equator, turned, r, 20);
+    add_arc(e.polyline, turned, south, r, 100);
+    net.edges.push_back(e);
+  }
+  AnchorPair pair;
+  for (int i = 0; i < 2; ++i) pair.anchors[i] = {point_at_arc_length(net.edges[2 * i].polyline, 0.4), 2 * i, 0.4};
+  HoistOptions opt;
+  opt.rope_radius = 0.005;
+  opt.friction = 0;
+  opt.form_finding = false;
+  const double weight = 1000;
+  const PairStatics s = solve_pair_statics(sphere, net, pair, Vec3(0, 0, 0.8), Vec3(0, 0, 1), weight, opt);
+  EXPECT_FALSE(s.feasible);
+  EXPECT_GT(s.max_residual, 1e-3 * weight);
+  EXPECT_LT(distance_to_net(net, s.slip_point), 0.5 * opt.statics_spacing) << s.slip_point.transpose();
+  // The whole planner: no pair holds, and the report names the closest one's residual and place.
+  opt.form_finding = true;
+  const HoistResult h = plan_hoist(sphere, net, Vec3::Zero(), Vec3(0, 0, 1), 100, opt);
+  EXPECT_FALSE(h.plan.valid);
+  EXPECT_GT(h.stats.solved_pairs, 0) << h.stats.samples << " " << h.stats.candidate_anchors << " " << h.stats.candidate_pairs;
+  EXPECT_EQ(h.stats.feasible_pairs, 0);
+  ASSERT_TRUE(h.stats.none_held);
+  EXPECT_GT(h.stats.closest_residual, 1e-6);
+  EXPECT_LT(distance_to_net(net, h.stats.closest_slip_point), 0.5 * opt.statics_spacing);
 }
 
 TEST(HoistPlan, MaterialsHaveSourcesAndAnUnknownOneIsRefused) {

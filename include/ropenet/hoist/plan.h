@@ -61,6 +61,15 @@ struct HoistStats {
   bool chosen_slid = false;           ///< ... on the whole net slid into its loaded shape
   double stress_sum = 0;              ///< eq. (13), Pa·m
   double seconds = 0;
+  /// Where the time went: the unmoved net's statics of every pair, the lifted forms of the
+  /// unheld ones, the refined leaders, the slides, the leveling of the chosen hook.
+  double unmoved_seconds = 0, lifted_seconds = 0, refined_seconds = 0, slid_seconds = 0, leveled_seconds = 0;
+  /// Where no pair holds: the pair that came closest to balance, what it left unbalanced (/
+  /// weight) and where (unit frame; the knot, or -1).
+  bool none_held = false;
+  double closest_residual = 0;
+  Vec3 closest_slip_point = Vec3::Zero();
+  int closest_slip_knot = -1;
 };
 
 struct HoistResult {
@@ -76,6 +85,12 @@ struct PairStatics {
   std::vector<std::array<double, 2>> edge_tension;  ///< per edge, at its ends[0] and ends[1] sides
   std::vector<double> edge_max_tension;
   double max_residual = 0;  ///< newtons
+  /// Where the balance fails most (the node of max_residual; unit frame), and the knot that is
+  /// (-1: a rope point or an anchor). Set where the pair does not hold.
+  Vec3 slip_point = Vec3::Zero();
+  int slip_knot = -1;
+  /// A slide that did not settle: the least residual of its last round (newtons; 0 otherwise).
+  double slide_stalled_at = 0;
   int iterations = 0;
   bool form_found = false;     ///< the loaded shape was sought (the unmoved net could not hold, or refining)
   bool on_found_form = false;  ///< these figures are the form-found net's, not the unmoved one's

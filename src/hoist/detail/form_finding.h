@@ -30,6 +30,9 @@ struct FormFindingStats {
   int rounds = 0;
   int newton_steps = 0;
   bool converged = false;
+  /// A slide that did not settle: the least largest residual of its last round (newtons), the
+  /// floor it stalled at.
+  double stalled_at = 0;
 };
 
 /// Moves the free nodes of `network` (no contact, not fixed) and those the ropes pull off the

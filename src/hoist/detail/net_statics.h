@@ -112,12 +112,17 @@ class NetStatics {
       fill_tensions(s, pieces, out);
       out.feasible = s.feasible && hook_residual <= 1e-9 * weight;
       out.max_residual = std::max(s.max_residual, hook_residual);
+      if (!out.feasible) note_slip(s.worst_node, positions, out);
       return out;
     }
     out.form_found = true;
     const bool sliding = as.net == FormFind::kSlide;
-    const std::optional<HungForm> found = solve_hung(cn, positions, tents, lift, up, weight, sliding, as.shorter);
-    if (!found) return out;
+    FormFindingStats form;
+    const std::optional<HungForm> found = solve_hung(cn, positions, tents, lift, up, weight, sliding, as.shorter, form);
+    if (!found) {
+      out.slide_stalled_at = sliding ? form.stalled_at : 0;
+      return out;
+    }
     // The hook is a node of the found form's statics: its balance is in the QP's.
     out.on_found_form = true;
     out.slid = sliding;
@@ -126,6 +131,7 @@ class NetStatics {
     out.loaded_anchors = found->anchors;
     out.sling_length = found->sling_length;
     fill_tensions(found->statics, pieces, out);
+    if (!out.feasible) note_slip(found->statics.worst_node, found->positions, out);
     return out;
   }
 
@@ -142,6 +148,13 @@ class NetStatics {
       for (int m : p) worst = std::max(worst, s.tension[m]);
       out.edge_max_tension.push_back(worst);
     }
+  }
+
+  // Where the pair's balance fails most: node `worst` of the statics, at `positions`.
+  void note_slip(int worst, const std::vector<Vec3>& positions, PairStatics& out) const {
+    if (worst < 0 || worst >= static_cast<int>(positions.size())) return;
+    out.slip_point = positions[worst];
+    out.slip_knot = worst < net_.num_nodes() ? worst : -1;
   }
 
   // A knot stands for the rope within half a statics spacing of it (as a rope point does): it
@@ -504,10 +517,11 @@ class NetStatics {
     Vec3 hook = Vec3::Zero();
     std::array<Vec3, 2> anchors;
     std::array<double, 2> sling_length{0, 0};  // unloaded, as cut
+    std::vector<Vec3> positions;               // of the statics' nodes, as found
   };
   std::optional<HungForm> solve_hung(CableNetwork cn, std::vector<Vec3> positions, const std::array<Tent, 2>& tents,
                                      const Vec3& lift, const Vec3& up, double weight, bool sliding,
-                                     const std::array<double, 2>& shorter) const {
+                                     const std::array<double, 2>& shorter, FormFindingStats& form) const {
     const int hook = static_cast<int>(cn.nodes.size());
     CableNode hook_node;
     hook_node.load = weight * up.normalized();
@@ -525,7 +539,7 @@ class NetStatics {
       m.compliance = sling_length[i];
       cn.members.push_back(m);
     }
-    if (!find_form(sliding, cn, positions)) return std::nullopt;
+    if (!find_form(sliding, cn, positions, form)) return std::nullopt;
     HungForm out;
     out.statics = solve_cable_statics_of_form(cn);
     std::vector<double>& t = out.statics.tension;
@@ -534,12 +548,13 @@ class NetStatics {
     out.hook = positions[hook];
     for (int i = 0; i < 2; ++i) out.anchors[i] = positions[tents[i].node];
     out.sling_length = sling_length;
+    out.positions = std::move(positions);
     return out;
   }
 
   // Form-finds `cn` from `positions`, its members unstretched at their length between stops or
   // a hair under their chord.
-  bool find_form(bool sliding, CableNetwork& cn, std::vector<Vec3>& positions) const {
+  bool find_form(bool sliding, CableNetwork& cn, std::vector<Vec3>& positions, FormFindingStats& form) const {
     std::vector<double> rest;
     for (const CableMember& m : cn.members)
       rest.push_back(std::min(m.compliance, (1 - kPrestrain) * (positions[m.b] - positions[m.a]).norm()));
@@ -549,7 +564,7 @@ class NetStatics {
     fo.friction = opt_.friction;
     fo.step = 0.5 * opt_.statics_spacing;
     fo.sliding = sliding;
-    return find_lifted_form(dist_, fo, rest, cn, positions);
+    return find_lifted_form(dist_, fo, rest, cn, positions, &form);
   }
 
   SurfaceDistance dist_;
