@@ -22,8 +22,9 @@
 //     Then phase 1, min Σ(s⁺ + s⁻) with x free of
 //     cost, is a feasible and bounded LP, which the same method solves reliably; its optimum is
 //     the least residual any x ≥ 0 achieves. Above the feasibility tolerance: kInfeasible,
-//     with that x. (A phase 1 within 1e-5 of optimality with a residual above 1e-3 decides
-//     there: a degenerate LP can creep for its last digits to the iteration limit.)
+//     with that x. (A phase 1 within 1e-5 of optimality with a residual above 100 times that
+//     decides there: a degenerate LP can creep for its last digits to the iteration limit.
+//     An elastic run within 1e-3 with slacks 100 times that stops there: phase 1 decides.)
 //  3. Otherwise the QP is feasible with multipliers above ρ: the elastic QP again with ρ × 10³
 //     (unless tried), then × 10⁶.
 // A caller expecting infeasibility (QpOptions::expect_infeasible) has phase 1 run first: it
@@ -66,10 +67,11 @@ constexpr double kDivergence = 1e12;          // |v| beyond this: the objective 
 constexpr double kBlowUp = 1e6;               // error this far above the best: rounding rules
 constexpr double kNearlyConverged = 100;      // × tolerance: converged as far as rounding lets
 constexpr int kPatience = 5;                  // iterations without halving such an error: stop
-constexpr double kVerdictError = 1e-5;        // phase 1 this close decides ...
-constexpr double kClearlyInfeasible = 1e-3;   // ... a residual this large (relative to max |b|),
-constexpr double kVerdictMargin = 100;        // ... or this many times its error, and at least
-constexpr double kNearlyFeasible = 1e-4;      // this (elastic residual below it: try a larger ρ first)
+constexpr double kVerdictError = 1e-5;        // phase 1 this close to optimal that leaves A x = b
+constexpr double kSlacksStayError = 1e-3;     // (an elastic run: this close) unmet, relative to
+constexpr double kVerdictMargin = 100;        // max |b|, by this many times its error, and at
+constexpr double kNearlyFeasible = 1e-4;      // least this, stops (an elastic residual below this:
+                                              // try a larger ρ first)
 
 double pow2_near(double s) { return std::exp2(std::round(std::log2(s))); }
 double max_abs(const VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
@@ -288,7 +290,8 @@ struct Iterate {
   VectorXd v, y, z;  // primal, equality multipliers, bound multipliers
 };
 
-enum class PhaseEnd { kConverged, kIterationLimit, kStalled, kDiverged, kClearlyInfeasible };
+// kResidualStays: x leaves A x = b unmet by far more than the run's error (run_phase).
+enum class PhaseEnd { kConverged, kIterationLimit, kStalled, kDiverged, kResidualStays };
 
 struct PhaseOutcome {
   Iterate at;                // the best iterate
@@ -387,15 +390,18 @@ double optimality_error(const Phase& p, const Iterate& it, const Residuals& r) {
 
 /// One interior-point run from Mehrotra's starting point. Returns the best iterate seen (by
 /// optimality_error): when rounding takes over near the end, later iterates can get worse.
-/// `row_weight` (phase 1 only): the factor per row that turns a scaled residual of A x = b into
-/// the caller's relative one; once the run is within kVerdictError of optimal and that exceeds
-/// kClearlyInfeasible, or kVerdictMargin times the error (the least residual is short of the
-/// iterate's by about the error at most) and kNearlyFeasible, the verdict is clear and the run
-/// stops there. (A degenerate phase 1 can creep on to the iteration limit at errors of 1e-7
-/// with residuals of 1e-4–1e-3: 43 of the knight's 500 statics gave no verdict so, after 335
-/// iterations each.)
+/// `row_weight`: the factor per row that turns a scaled residual of A x = b (of x alone, without
+/// the slacks) into the caller's relative one. Once the run is within `verdict_error` of
+/// optimal and that residual exceeds kVerdictMargin times the error (the optimum's is short of
+/// the iterate's by about the error at most) and kNearlyFeasible, the outcome is clear and the
+/// run stops there (kResidualStays): for phase 1 the least residual is far above the tolerance,
+/// the net slips (kVerdictError: its x is the one reported, to a few digits); for an elastic
+/// run its slacks stay, and phase 1 decides (kSlacksStayError: its x is thrown away). (A degenerate phase
+/// 1 can creep on to the iteration limit at errors of 1e-7: 43 of the knight's 500 statics gave
+/// no verdict so, after 335 iterations each; an elastic run whose slacks stay spent a third of
+/// its iterations on the digits of an x that is then thrown away.)
 PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& options,
-                       const VectorXd* row_weight = nullptr) {
+                       const VectorXd* row_weight = nullptr, double verdict_error = kVerdictError) {
   PhaseOutcome out;
   Iterate it = starting_point(p, normal);
   const double size = p.size();
@@ -419,10 +425,10 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     if (error < 0.5 * out.error) best_at = k;  // progress
     if (error < out.error) out.error = error, out.at = it;
     if (error <= options.tolerance) return stop(PhaseEnd::kConverged);
-    if (row_weight && error <= kVerdictError) {
+    if (row_weight && error <= verdict_error) {
       const VectorXd unmet = (*p.A * it.v.head(p.n()) - *p.b).cwiseProduct(*row_weight);
-      if (max_abs(unmet) >= std::max(kNearlyFeasible, std::min(kClearlyInfeasible, kVerdictMargin * error)))
-        return stop(PhaseEnd::kClearlyInfeasible);
+      if (max_abs(unmet) >= std::max(kNearlyFeasible, kVerdictMargin * error))
+        return stop(PhaseEnd::kResidualStays);
     }
     if (max_abs(it.v) > kDivergence) return stop(PhaseEnd::kDiverged);
     if (k >= options.max_iterations) return stop(PhaseEnd::kIterationLimit);
@@ -516,8 +522,8 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
     PhaseEnd end;
     QpResult result;
   };
-  auto run = [&](const Phase& phase, const VectorXd* row_weight = nullptr) {
-    PhaseOutcome out = run_phase(phase, normal, options, row_weight);
+  auto run = [&](const Phase& phase, const VectorXd* row_weight, double verdict_error) {
+    PhaseOutcome out = run_phase(phase, normal, options, row_weight, verdict_error);
     iterations += out.iterations;
     Attempt a{out.end, unscale(problem, s, out)};
     a.result.iterations = iterations;
@@ -531,7 +537,7 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   // order, else the usual order follows and takes this run's outcome at step 3.
   const VectorXd row_weight = (s.beta / std::max(1.0, max_abs(problem.b))) * s.row.cwiseInverse();
   auto decides_infeasible = [&](const Attempt& least) {
-    return (least.end == PhaseEnd::kConverged || least.end == PhaseEnd::kClearlyInfeasible) &&
+    return (least.end == PhaseEnd::kConverged || least.end == PhaseEnd::kResidualStays) &&
            least.result.equality_residual > options.feasibility_tolerance;
   };
   auto infeasible = [&](Attempt least) {
@@ -543,7 +549,7 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   };
   std::optional<Attempt> early;
   if (options.expect_infeasible) {
-    early = run(phase_one(s), &row_weight);
+    early = run(phase_one(s), &row_weight, kVerdictError);
     if (decides_infeasible(*early) && early->result.equality_residual >= kNearlyFeasible) return infeasible(*early);
   }
 
@@ -554,7 +560,7 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
   };
   const double rho = options.first_penalty;
   auto elastic = [&](double penalty) {
-    Attempt a = run(elastic_phase(s, penalty));
+    Attempt a = run(elastic_phase(s, penalty), &row_weight, kSlacksStayError);
     a.result.penalty = penalty;
     return a;
   };
@@ -573,9 +579,9 @@ QpResult solve_qp(const SparseQp& problem, const QpOptions& options) {
 
   // 3. Phase 1: the least residual any x ≥ 0 achieves. An LP with a degenerate optimum can
   // creep for the last digits to the iteration limit; once it is close (error ≤ kVerdictError)
-  // with a residual far above the tolerance (≥ kClearlyInfeasible), the least residual, short
+  // with a residual far above the tolerance (≥ kVerdictMargin × error), the least residual, short
   // of the iterate's by no more than about the error, is too: infeasible, and it stops there.
-  const Attempt least = early ? *early : run(phase_one(s), &row_weight);
+  const Attempt least = early ? *early : run(phase_one(s), &row_weight, kVerdictError);
   if (decides_infeasible(least)) return infeasible(least);
 
   // 4. Feasible: the multipliers exceed ρ (unbounded when a rope is forced slack, as a knot
