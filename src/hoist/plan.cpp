@@ -70,12 +70,6 @@ std::vector<size_t> evenly_spread(size_t count, int budget) {
   return out;
 }
 
-// The pairs to solve: all of them, or an even thinning past the budget.
-std::vector<const AnchorPair*> pairs_to_solve(const CandidateSet& set, int budget) {
-  std::vector<const AnchorPair*> out;
-  for (size_t i : evenly_spread(set.pairs.size(), budget)) out.push_back(&set.pairs[i]);
-  return out;
-}
 
 // The statics of every pair on the net `net` names, on `threads` threads (0: all cores);
 // `ms[i]` is pair i's time. Neighbours in the list share anchors' edges and mostly the verdict,
@@ -145,6 +139,76 @@ int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& 
     ms[unheld[k]] += took[k];
   }
   return static_cast<int>(unheld.size());
+}
+
+// The pairs of one lift height and their unmoved statics, in the order the plan reads them.
+struct SolvedPairs {
+  std::vector<const AnchorPair*> pairs;
+  std::vector<PairStatics> statics;
+  std::vector<double> ms;
+};
+
+void solve_and_append(const NetStatics& model, const CandidateSet& set, const std::vector<size_t>& which,
+                      const Vec3& lift, const Vec3& up, double weight, int threads, SolvedPairs& out) {
+  std::vector<const AnchorPair*> pairs;
+  for (size_t i : which) pairs.push_back(&set.pairs[i]);
+  std::vector<double> ms;
+  std::vector<PairStatics> statics = solve_pairs(model, pairs, FormFind::kNever, lift, up, weight, threads, ms);
+  out.pairs.insert(out.pairs.end(), pairs.begin(), pairs.end());
+  out.ms.insert(out.ms.end(), ms.begin(), ms.end());
+  for (PairStatics& s : statics) out.statics.push_back(std::move(s));
+}
+
+// The unmoved statics of a height's pairs: all of them, or past the budget an even thinning
+// (the fine grid), solved coarse to fine. Every kCoarseStride-th pair of the fine grid goes
+// first; where some of those are safe, the fine grid is solved only around the
+// kLeadersRefined best of them (the pairs between each and its coarse neighbours), for the
+// best plan varies smoothly along a family of pairs (one anchor sliding along its rope, the
+// other where the net crosses the vertical plane through it); where none is, the rest of the
+// fine grid is solved, as if there had been no coarse pass. The knight's 203-knot net: 179
+// pairs instead of 500, the same plan (docs/design-notes.md, "Coarse to fine").
+SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget, const Vec3& lift, const Vec3& up,
+                          double weight, double area, const MaterialSpec& material, const HoistOptions& opt) {
+  constexpr size_t kCoarseStride = 4, kLeadersRefined = 8, kFewest = 100;
+  const std::vector<size_t> fine = evenly_spread(set.pairs.size(), budget);
+  SolvedPairs out;
+  if (!opt.coarse_to_fine || fine.size() < kFewest) {
+    solve_and_append(model, set, fine, lift, up, weight, opt.threads, out);
+    return out;
+  }
+  std::vector<size_t> coarse, rest;
+  for (size_t k = 0; k < fine.size(); ++k) (k % kCoarseStride == 0 ? coarse : rest).push_back(k);
+  const auto pairs_at = [&](const std::vector<size_t>& positions) {
+    std::vector<size_t> out;
+    for (size_t k : positions) out.push_back(fine[k]);
+    return out;
+  };
+  solve_and_append(model, set, pairs_at(coarse), lift, up, weight, opt.threads, out);
+  struct Leader {
+    double score;
+    size_t position;  // on the fine grid
+  };
+  std::vector<Leader> leaders;
+  for (size_t c = 0; c < coarse.size(); ++c) {
+    if (!out.statics[c].feasible) continue;
+    const Rank r = rank_of(out.statics[c], model, area, material, opt);
+    if (r.safe) leaders.push_back({r.score, coarse[c]});
+  }
+  if (leaders.empty()) {
+    solve_and_append(model, set, pairs_at(rest), lift, up, weight, opt.threads, out);
+    return out;
+  }
+  std::stable_sort(leaders.begin(), leaders.end(), [](const Leader& a, const Leader& b) { return a.score < b.score; });
+  if (leaders.size() > kLeadersRefined) leaders.resize(kLeadersRefined);
+  std::vector<size_t> around;
+  for (const Leader& l : leaders)
+    for (size_t k = l.position >= kCoarseStride ? l.position - kCoarseStride + 1 : 0;
+         k < std::min(fine.size(), l.position + kCoarseStride); ++k)
+      if (k % kCoarseStride != 0) around.push_back(k);
+  std::sort(around.begin(), around.end());
+  around.erase(std::unique(around.begin(), around.end()), around.end());
+  solve_and_append(model, set, pairs_at(around), lift, up, weight, opt.threads, out);
+  return out;
 }
 
 struct Best {
@@ -369,15 +433,24 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     st.candidate_anchors += static_cast<int>(set.anchors.size());
     st.candidate_pairs += static_cast<int>(set.pairs.size());
     Best here;
-    const std::vector<const AnchorPair*> pairs = pairs_to_solve(set, opt.max_pairs_solved - st.solved_pairs);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<double> ms;
-    std::vector<PairStatics> solved = solve_pairs(model, pairs, FormFind::kNever, lift, up, weight, opt.threads, ms);
+    SolvedPairs unmoved =
+        solve_unmoved(model, set, opt.max_pairs_solved - st.solved_pairs, lift, up, weight, area, *material, opt);
+    const std::vector<const AnchorPair*>& pairs = unmoved.pairs;
+    std::vector<PairStatics>& solved = unmoved.statics;
+    std::vector<double>& ms = unmoved.ms;
     const auto t1 = std::chrono::steady_clock::now();
     st.unmoved_seconds += seconds_between(t0, t1);
+    const auto any_safe_in = [&](const std::vector<PairStatics>& all) {
+      return std::any_of(all.begin(), all.end(), [&](const PairStatics& s) {
+        return s.feasible && rank_of(s, model, area, *material, opt).safe;
+      });
+    };
+    // Where the unmoved net already has safe pairs, lifted forms of the unheld ones only add
+    // alternatives (the capsule's plan: 0.06 % less stress sum; the knight's lifts: 1.2 s).
+    const int lifts = any_safe_in(solved) ? 0 : opt.max_pairs_form_found - st.form_found_pairs;
     if (opt.form_finding)
-      st.form_found_pairs +=
-          lift_leaders(model, pairs, lift, up, weight, opt.max_pairs_form_found - st.form_found_pairs, opt.threads, solved, ms);
+      st.form_found_pairs += lift_leaders(model, pairs, lift, up, weight, lifts, opt.threads, solved, ms);
     const auto t2 = std::chrono::steady_clock::now();
     st.lifted_seconds += seconds_between(t1, t2);
     solving_seconds += seconds_between(t0, t2);
@@ -385,9 +458,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
     const auto t3 = std::chrono::steady_clock::now();
     st.refined_seconds += seconds_between(t2, t3);
-    const bool any_safe = std::any_of(solved.begin(), solved.end(), [&](const PairStatics& s) {
-      return s.feasible && rank_of(s, model, area, *material, opt).safe;
-    });
+    const bool any_safe = any_safe_in(solved);
     // A net whose slides have not held at one height seldom holds slid at another.
     const bool slides_hold = st.slid_held > 0 || st.slid_pairs == 0;
     if (opt.form_finding && !any_safe && slides_hold)

@@ -251,20 +251,27 @@ TightenedModel tightened(const std::string& input) {
 }
 
 // Slings peel a rope off the object: the unmoved net's statics finds pairs that hold, and with
-// the tents form-found it finds more — on the capsule 17 → 18 at 100 kg (measured; the
+// the tents form-found it finds more — on the capsule 17 → 18 at 100 kg when lifts ran everywhere (the
 // alligator's net went 48 → 53 once, and holds 37 either way since its net changed with the
 // layout rule for ropes rising into the air). (The hammer, used here first, holds all its pairs
 // unmoved once the contact forces are regularised: its unmoved statics had ended on the
-// iteration limit, not on a verdict.)
+// iteration limit, not on a verdict.) Lifted forms are sought only where no pair the unmoved net
+// holds is safe: here on a 3 mm rope, which every unmoved pair overloads; on the default 10 mm
+// rope there are safe unmoved pairs and no lifts.
 TEST(FormFinding, FindingTheLoadedShapeHoldsPairsTheUnmovedNetCannot) {
   const TightenedModel model = tightened("shape:capsule");
   ASSERT_TRUE(model.run.net.has_value());
   HoistOptions ho = model.hoist;
+  const HoistResult usual = model.plan(ho);
+  EXPECT_GT(usual.stats.safe_pairs, 0);
+  EXPECT_EQ(usual.stats.form_found_pairs, 0);
+  ho.rope_diameter_m = 0.003;
   std::array<HoistResult, 2> plans;
   for (int with : {0, 1}) {
     ho.form_finding = with;
     plans[with] = model.plan(ho);
   }
+  EXPECT_EQ(plans[0].stats.safe_pairs, 0);
   EXPECT_EQ(plans[0].stats.form_found_pairs, 0);
   EXPECT_GT(plans[1].stats.form_found_pairs, 0);
   EXPECT_GT(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);

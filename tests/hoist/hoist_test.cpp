@@ -379,6 +379,30 @@ TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
   }
 }
 
+// Past a few dozen pairs, a height's pairs are solved coarse to fine: every 4th first, then the
+// fine grid only around the best safe ones. On the sphere's net (421 candidate pairs) that
+// finds the plan the whole fine grid finds, from well under half the statics.
+TEST(HoistPlan, CoarseToFineFindsTheWholeGridsPlanFromFewerPairs) {
+  RunOptions opt;
+  opt.stop_after = Stage::kTighten;
+  const RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
+  ASSERT_TRUE(r.net.has_value());
+  HoistOptions ho;
+  ho.rope_radius = rope_clearance_unit(r.intake, opt);
+  ho.meters_per_unit = r.intake.meters_per_unit / r.intake.frame.scale;
+  const auto plan = [&] { return plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, 100, ho); };
+  const HoistResult coarse = plan();
+  ho.coarse_to_fine = false;
+  const HoistResult every = plan();
+  ASSERT_TRUE(every.plan.valid);
+  ASSERT_TRUE(coarse.plan.valid);
+  EXPECT_GT(every.stats.candidate_pairs, 200);
+  EXPECT_LT(coarse.stats.solved_pairs, every.stats.solved_pairs / 2);
+  EXPECT_NEAR(coarse.stats.stress_sum, every.stats.stress_sum, 1e-9 * every.stats.stress_sum);
+  EXPECT_EQ(coarse.plan.anchors[0].position, every.plan.anchors[0].position);
+  EXPECT_EQ(coarse.plan.anchors[1].position, every.plan.anchors[1].position);
+}
+
 TEST(HoistPlan, AHeavyObjectOnAThinRopeIsReportedWithExitFive) {
   const std::string dir = testing::scratch_dir("hoist") + "/heavy";
   const testing::CliRun run =

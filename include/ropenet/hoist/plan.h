@@ -26,7 +26,9 @@ struct HoistOptions {
   double friction = 0.3;          ///< μ between the rope (knots, anchors, edges) and the object
   double statics_spacing = 0.1;   ///< unit frame: rope points of the statics along each edge
   bool form_finding = true;       ///< find the loaded shape where the unmoved net cannot hold
-  int max_pairs_form_found = 32;  ///< unheld pairs lifted at most, the closest to balance first
+  /// Unheld pairs lifted at most, the closest to balance first, at a height where no pair the
+  /// unmoved net holds is safe.
+  int max_pairs_form_found = 32;
   /// The best pairs the unmoved net holds are form-found too, and judged on their loaded shape
   /// where it holds: at most this many per lift height.
   int refined_pairs = 10;
@@ -40,6 +42,9 @@ struct HoistOptions {
   double meters_per_unit = 1;     ///< metres per unit-frame length
   int threads = 0;                ///< for the pairs' statics (0: all cores); the plan does not depend on it
   int max_pairs_solved = 500;     ///< pairs solved at most, over all heights (an even thinning)
+  /// Solve a height's pairs coarse to fine (every 4th first, then around the best safe ones;
+  /// the rest only where none is safe); false: every pair of the even thinning.
+  bool coarse_to_fine = true;
   CandidateOptions candidates;
 };
 
