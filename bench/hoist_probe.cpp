@@ -1,13 +1,17 @@
 // Diagnostic: runs the pipeline to tightening, then plans the hoist `repeat` times (for a
 // profiler: the hoist stage alone) and prints its figures and time.
-// `build/bench/hoist_probe MESH [repeat] [mass_kg] [knot]`; repeat 0: the pairs closest to
-// balance at the first height with pairs, each unmoved, lifted and slid, with where its balance fails most
-// (and the knot's distance to the object and its ropes' directions).
+//   build/bench/hoist_probe MESH [repeat] [mass_kg] [knot | budgets] [all | slides] [height]
+// repeat ≥ 1: `budgets`, a comma-separated list of HoistOptions::max_pairs_solved, each planned
+// `repeat` times. repeat 0: at the first height with pairs (or `height`), the pairs closest to
+// balance, each unmoved, lifted and slid, with where its balance fails most (and knot `knot`'s
+// distance to the object and its ropes' directions; -1: none); `all`: every pair's verdict per
+// pair of edges; `slides`: the 40 closest slid, one line each, with the floor each stalled at.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "hoist/detail/net_statics.h"
 #include "ropenet/hoist/candidates.h"
@@ -41,6 +45,7 @@ int main(int argc, char** argv) {
     // The first lift height with candidate pairs, as the stage tries them.
     std::vector<double> heights = {ho.lift_height};
     heights.insert(heights.end(), ho.other_heights.begin(), ho.other_heights.end());
+    if (argc > 6) heights = {std::atof(argv[6])};
     Vec3 lift;
     CandidateSet set;
     for (double h : heights) {
@@ -57,7 +62,7 @@ int main(int argc, char** argv) {
       std::sort(groups.begin(), groups.end());
       groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
       std::printf("%zu pairs on %zu pairs of edges\n", set.pairs.size(), groups.size());
-      if (argc > 5) {  // every pair solved: per pair of edges, how many and which hold
+      if (argc > 5 && std::string(argv[5]) == "all") {  // every pair solved: per pair of edges, which hold
         for (const auto& g : groups) {
           std::string verdicts;
           for (const AnchorPair& p : set.pairs) {
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
       if (s.slide_stalled_at > 0) std::printf(", the slide stalled at %.3e W", s.slide_stalled_at / weight);
       std::printf("\n");
     };
-    if (argc > 4) {  // a knot's neighbourhood: its distance, and its ropes' directions
+    if (argc > 4 && std::atoi(argv[4]) >= 0) {  // a knot's neighbourhood: its distance, and its ropes' directions
       const int knot = std::atoi(argv[4]);
       const SurfaceDistance::Query q = model.distance().query(r.net->nodes[knot]);
       std::printf("knot %d: distance %.5f (rope radius %.5f), normal (%.3f %.3f %.3f)\n", knot, q.signed_distance,
@@ -98,6 +103,16 @@ int main(int argc, char** argv) {
                       model.distance().query(end == 0 ? l[1] : l[l.size() - 2]).signed_distance);
         }
     }
+    if (argc > 5 && std::string(argv[5]) == "slides") {  // the closest 40 unheld slid, one line each
+      for (size_t k = 0; k < std::min<size_t>(order.size(), 40); ++k) {
+        const AnchorPair& pair = set.pairs[order[k].second];
+        const PairStatics s = model.solve(pair, lift, up, weight, {detail::FormFind::kSlide});
+        std::printf("%2zu pair %4zu edges %3d,%3d unmoved %.3e W: slid %s (floor %.3e W)\n", k, order[k].second,
+                    edges_of(pair).first, edges_of(pair).second, order[k].first, s.feasible ? "HOLDS" : "slips",
+                    s.slide_stalled_at / weight);
+      }
+      return 0;
+    }
     for (size_t k = 0; k < std::min<size_t>(order.size(), 6); ++k) {
       const AnchorPair& pair = set.pairs[order[k].second];
       std::printf("pair %zu: edges %d, %d\n", order[k].second, pair.anchors[0].edge, pair.anchors[1].edge);
@@ -108,14 +123,22 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::fprintf(stderr, "tightened: %d knots; hoisting\n", r.net->num_nodes());
-  for (int k = 0; k < repeat; ++k) {
+  std::vector<int> budgets;
+  for (const char* b = argc > 4 ? argv[4] : ""; *b;) {
+    budgets.push_back(std::atoi(b));
+    while (*b && *b != ',') ++b;
+    if (*b) ++b;
+  }
+  if (budgets.empty()) budgets.push_back(ho.max_pairs_solved);
+  for (int k = 0; k < repeat * static_cast<int>(budgets.size()); ++k) {
+    ho.max_pairs_solved = budgets[k / repeat];
     const auto t0 = std::chrono::steady_clock::now();
     const HoistResult h = plan_hoist(r.intake.surface, *r.net, r.intake.center_of_gravity, r.intake.up, r.intake.mass_kg, ho);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const HoistStats& st = h.stats;
-    std::printf("%.2f s: pairs %d solved %d hold %d safe %d lifted %d refined %d slid %d/%d, %.2f ms/pair, ratio %.3f%s\n", s,
+    std::printf("budget %d, %.2f s: pairs %d solved %d hold %d safe %d lifted %d refined %d slid %d/%d, %.2f ms/pair, ratio %.3f, stress sum %.4g%s\n", ho.max_pairs_solved, s,
                 st.candidate_pairs, st.solved_pairs, st.feasible_pairs, st.safe_pairs, st.form_found_pairs,
-                st.refined_pairs, st.slid_held, st.slid_pairs, st.median_pair_ms, st.max_stress_ratio,
+                st.refined_pairs, st.slid_held, st.slid_pairs, st.median_pair_ms, st.max_stress_ratio, st.stress_sum,
                 h.plan.valid ? "" : " (no safe plan)");
     std::printf("  unmoved %.2f s, lifted %.2f s, refined %.2f s, slid %.2f s, leveled %.2f s\n", st.unmoved_seconds,
                 st.lifted_seconds, st.refined_seconds, st.slid_seconds, st.leveled_seconds);
