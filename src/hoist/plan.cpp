@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -290,42 +291,66 @@ bool stalled_alike(const std::vector<PairStatics>& slid) {
   return slid.size() >= 2 && hi <= (1 + kSameFloor) * lo;
 }
 
+// A pair's family: the two edges its anchors are on. A family's pairs have their anchors on
+// the same two ropes, a millimetre apart, and their nets slide alike.
+std::pair<int, int> family_of(const AnchorPair& p) {
+  return std::minmax(p.anchors[0].edge, p.anchors[1].edge);
+}
+
 // At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
 // holds may hold once the whole net slides: the closest to balance are slid, and take the slid
 // shape's figures where it holds. The closest `kFirstSlides` go first; if one of those holds,
 // the next up to `choice` are slid too, for a choice among them; if none does, the next go in
-// fours until one holds, at most `budget` in all (the table's first holding slide is the 17th:
-// pairs close in residual need not fail alike; docs/design-notes.md). Returns how many were
-// slid; `held` counts those that hold.
+// fours until one holds, at most `budget` in all (pairs close in residual need not fail alike:
+// the table's first holding slide came 17th by residual alone; docs/design-notes.md). A round
+// takes at most kPerFamily pairs of one family, and a family whose first kFamilyTrials slides
+// all stalled far from balance (kFarFloor of the weight or more) is given up: the table's
+// family that holds stalls at 10⁻⁵–10⁻² W where the others stall at 0.02–0.9 W. Returns how
+// many were slid; `held` counts those that hold.
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                   double weight, int choice, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
   constexpr size_t kFirstSlides = 2, kSlideBatch = 4;
-  const std::vector<size_t> unheld = closest_unheld(solved, std::max(budget, choice));
-  const size_t most = std::max(budget, 0);
-  int slid_count = 0, held_here = 0;
-  // Where the next round of slides ends: the first two; after a hold, up to `choice` in all;
-  // while none has held, four more, up to `budget`.
-  const auto round_end = [&](size_t from) {
-    const size_t end = from == 0 ? kFirstSlides : held_here > 0 ? static_cast<size_t>(choice) : std::min(from + kSlideBatch, most);
-    return std::min(end, unheld.size());
+  constexpr int kPerFamily = 2, kFamilyTrials = 3;
+  constexpr double kFarFloor = 0.01;
+  const std::vector<size_t> unheld = closest_unheld(solved, static_cast<int>(solved.size()));
+  struct Family {
+    int slid = 0, far = 0;  // slides, and of those the ones that stalled far from balance
+    bool given_up() const { return slid >= kFamilyTrials && far == slid; }
   };
-  for (size_t from = 0; from < unheld.size();) {
-    const size_t to = round_end(from);
-    if (to <= from) break;
+  std::map<std::pair<int, int>, Family> families;
+  std::vector<char> taken(unheld.size(), 0);
+  int slid_count = 0, held_here = 0;
+  for (bool first = true; slid_count < budget; first = false) {
+    // This round's size: the first two; after a hold, up to `choice` in all; else four more.
+    const int want = first ? static_cast<int>(kFirstSlides)
+                     : held_here > 0 ? choice - slid_count
+                                     : std::min(static_cast<int>(kSlideBatch), budget - slid_count);
+    std::vector<size_t> round;  // positions in `unheld`
+    std::map<std::pair<int, int>, int> in_round;
+    for (size_t k = 0; k < unheld.size() && static_cast<int>(round.size()) < want; ++k) {
+      const std::pair<int, int> family = family_of(*pairs[unheld[k]]);
+      if (taken[k] || families[family].given_up() || in_round[family] >= kPerFamily) continue;
+      round.push_back(k);
+      ++in_round[family];
+    }
+    if (round.empty()) break;
     std::vector<const AnchorPair*> leaders;
-    for (size_t k = from; k < to; ++k) leaders.push_back(pairs[unheld[k]]);
+    for (size_t k : round) leaders.push_back(pairs[unheld[k]]);
     std::vector<double> unused_ms;
     const std::vector<PairStatics> slid = solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
-    for (size_t k = from; k < to; ++k)
-      if (slid[k - from].feasible) {
-        solved[unheld[k]] = slid[k - from];
-        ++held_here;
-      }
-    slid_count += static_cast<int>(to - from);
+    for (size_t r = 0; r < round.size(); ++r) {
+      taken[round[r]] = 1;
+      Family& family = families[family_of(*leaders[r])];
+      ++family.slid;
+      family.far += !slid[r].feasible && slid[r].slide_stalled_at >= kFarFloor * weight;
+      if (!slid[r].feasible) continue;
+      solved[unheld[round[r]]] = slid[r];
+      ++held_here;
+    }
+    slid_count += static_cast<int>(round.size());
     // Past the first round, a round that held ends it (the choice is made from what holds).
-    if (held_here > 0 && from > 0) break;
-    if (held_here == 0 && from == 0 && stalled_alike(slid)) break;
-    from = to;
+    if (held_here > 0 && !first) break;
+    if (held_here == 0 && first && stalled_alike(slid)) break;
   }
   held += held_here;
   return slid_count;

@@ -346,6 +346,9 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
 // The built-in table: its top's tent pulls the rope along the slab's edge beyond friction, so no
 // pair holds unmoved or lifted, and the two pairs closest to balance do not hold slid either.
 // Pairs close in residual need not fail alike: slid on in fours, one of the next holds, safe.
+// Slid by residual alone, the first to hold was the 17th (18 slid); with at most two of a
+// family (pairs on the same two edges) a round, and a family given up once its first three
+// slides all stall far from balance (the family on edges 92 and 95, at 0.02–0.08 W), 14.
 TEST(FormFinding, WhereTheFirstSlidesFailTheNextAreSlidUntilOneHolds) {
   const TightenedModel model = tightened("shape:table");
   ASSERT_TRUE(model.run.net.has_value());
@@ -358,7 +361,7 @@ TEST(FormFinding, WhereTheFirstSlidesFailTheNextAreSlidUntilOneHolds) {
   const HoistResult more = model.plan(ho);
   ASSERT_TRUE(more.found);
   EXPECT_GT(more.stats.slid_pairs, 2);
-  EXPECT_LE(more.stats.slid_pairs, 24);
+  EXPECT_LT(more.stats.slid_pairs, 17);
   EXPECT_GT(more.stats.slid_held, 0);
   EXPECT_TRUE(more.stats.chosen_slid);
   EXPECT_TRUE(more.plan.valid);

@@ -36,7 +36,8 @@ struct HoistOptions {
   /// holds, closest to balance first, are slid (the whole net on a frictionless object; 30–300
   /// ms each): the first two, and up to this many in all where one of those holds ...
   int slid_pairs = 8;
-  /// ... or, where neither does, on in fours until one holds: at most this many per height.
+  /// ... or, where neither does, on in fours until one holds: at most this many per height (at
+  /// most two of a family a round, and none of a family whose first three stalled far).
   int max_slid_pairs = 24;
   double rope_radius = 0.005;     ///< unit frame: contact is within this + 1e-3 of the surface
   double meters_per_unit = 1;     ///< metres per unit-frame length
