@@ -304,9 +304,10 @@ std::pair<int, int> family_of(const AnchorPair& p) {
 // fours until one holds, at most `budget` in all (pairs close in residual need not fail alike:
 // the table's first holding slide came 17th by residual alone; docs/design-notes.md). A round
 // takes at most kPerFamily pairs of one family, and a family whose first kFamilyTrials slides
-// all stalled far from balance (kFarFloor of the weight or more) is given up: the table's
-// family that holds stalls at 10⁻⁵–10⁻² W where the others stall at 0.02–0.9 W. Returns how
-// many were slid; `held` counts those that hold.
+// all stalled far from balance (kFarFloor of the weight or more, or no closer than the pair
+// was before it slid) is given up: the table's family that holds stalls at 10⁻⁵–10⁻² W where
+// the others stall at 0.02–0.9 W; the mug's first net's pairs, 3·10⁻⁵ W from balance, stall at
+// 10⁻⁴–0.03 W. Returns how many were slid; `held` counts those that hold.
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                   double weight, int choice, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
   constexpr size_t kFirstSlides = 2, kSlideBatch = 4;
@@ -342,7 +343,8 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
       taken[round[r]] = 1;
       Family& family = families[family_of(*leaders[r])];
       ++family.slid;
-      family.far += !slid[r].feasible && slid[r].slide_stalled_at >= kFarFloor * weight;
+      const double floor = slid[r].slide_stalled_at, before = solved[unheld[round[r]]].max_residual;
+      family.far += !slid[r].feasible && floor > 0 && (floor >= kFarFloor * weight || floor >= before);
       if (!slid[r].feasible) continue;
       solved[unheld[round[r]]] = slid[r];
       ++held_here;

@@ -357,6 +357,11 @@ TEST(HoistPlan, APieceInTheAirThatLandsOnAnEdgeBearsOnTheFacesBeyondIt) {
   ASSERT_TRUE(r.hoist_stats.has_value());
   EXPECT_GT(r.hoist_stats->feasible_pairs, r.hoist_stats->solved_pairs / 2);
   EXPECT_LE(r.hoist_stats->max_knot_residual, 1e-6);
+  // No pair is safe; the unheld ones closest to balance miss it by 3·10⁻⁵ of the weight, and
+  // slid they stall further from balance than that: their family is given up after a few
+  // slides (all 24 were slid before).
+  EXPECT_GT(r.hoist_stats->slid_pairs, 0);
+  EXPECT_LT(r.hoist_stats->slid_pairs, 12);
 }
 
 TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
