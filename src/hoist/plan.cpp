@@ -166,7 +166,7 @@ void solve_and_append(const NetStatics& model, const CandidateSet& set, const st
 // kLeadersRefined best of them (the pairs between each and its coarse neighbours), for the
 // best plan varies smoothly along a family of pairs (one anchor sliding along its rope, the
 // other where the net crosses the vertical plane through it); where none is, the rest of the
-// fine grid is solved, as if there had been no coarse pass. The knight's 203-knot net: 179
+// fine grid is solved, as if there had been no coarse pass. The knight's 203-knot net: 170
 // pairs instead of 500, the same plan (docs/design-notes.md, "Coarse to fine").
 SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget, const Vec3& lift, const Vec3& up,
                           double weight, double area, const MaterialSpec& material, const HoistOptions& opt) {
