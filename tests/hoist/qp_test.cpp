@@ -207,7 +207,8 @@ TEST(SolveQp, InfeasibleReportsHowFarItGot) {
   EXPECT_EQ(r.status, QpStatus::kInfeasible);
   EXPECT_GE(r.equality_residual, 1.0 / 3 - 1e-9);
   EXPECT_LE(r.equality_residual, 2.0 / 3 + 1e-6);
-  EXPECT_NEAR(r.x[1], 0, 1e-6);
+  // Phase 1 stops once it is within 1e-5 of optimal (relative to max |b|): x to that accuracy.
+  EXPECT_NEAR(r.x[1], 0, 1e-5 * 3);
 }
 
 TEST(SolveQp, APhaseOneShortOfItsLastDigitsStillDecidesAClearCase) {

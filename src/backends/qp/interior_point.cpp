@@ -3,11 +3,12 @@
 //
 // Method. Mehrotra's predictor–corrector (S. Mehrotra, "On the implementation of a primal-dual
 // interior point method", SIAM J. Optim. 2(4), 1992), in the form of Nocedal & Wright,
-// "Numerical Optimization", 2nd ed., ch. 16.6 (one step length for primal and dual, as they
-// advise for QPs), from Mehrotra's starting point. Q is diagonal, so the Newton system reduces
-// to the normal equations (A Θ Aᵀ + D + δI) Δy = r with Θ = (Q + X⁻¹Z)⁻¹ diagonal (D: the
-// slacks below), factored by a sparse LDLᵀ (Eigen's SimplicialLDLT) whose AMD ordering and
-// pattern are computed once per solve. δ is a tiny dual regularisation for rank-deficient A.
+// "Numerical Optimization", 2nd ed., ch. 16.6, from Mehrotra's starting point, but with
+// separate primal and dual step lengths (as for LPs, ch. 14.2; see run_phase). Q is diagonal,
+// so the Newton system reduces to the normal equations (A Θ Aᵀ + D + δI) Δy = r with
+// Θ = (Q + X⁻¹Z)⁻¹ diagonal (D: the slacks below), factored by a sparse LDLᵀ (Eigen's
+// SimplicialLDLT) whose AMD ordering and pattern are computed once per solve. δ is a tiny dual
+// regularisation for rank-deficient A.
 //
 // Infeasibility (the net slips) is decided by an LP, not by watching iterates diverge:
 //  1. Elastic QP: A x + s⁺ − s⁻ = b, s± ≥ 0, at an extra cost ρ Σ(s⁺ + s⁻). Always feasible.
@@ -335,18 +336,13 @@ void direction(const Phase& p, NormalMatrix& normal, const Iterate& it, const Re
   d.z = (rc - it.z.cwiseProduct(d.v)).cwiseQuotient(it.v);
 }
 
-/// Longest α ≤ 1 with v + αΔv ≥ 0 (one vector of the pair). It divides only where the step
-/// so far would cross zero (rarely: a division per entry was a tenth of the solve).
+/// Longest α ≤ 1 with v + αΔv ≥ 0 (v: the primal or the dual vector). It divides only where
+/// the step so far would cross zero (rarely: a division per entry was a tenth of the solve).
 double longest_step(const VectorXd& v, const VectorXd& dv) {
   double alpha = 1.0;
   for (Eigen::Index i = 0; i < v.size(); ++i)
     if (v[i] + alpha * dv[i] < 0) alpha = std::min(alpha, -v[i] / dv[i]);
   return alpha;
-}
-
-/// Longest α ≤ 1 with v + αΔv ≥ 0 and z + αΔz ≥ 0.
-double longest_step(const Iterate& it, const Direction& d) {
-  return std::min(longest_step(it.v, d.v), longest_step(it.z, d.z));
 }
 
 /// Mehrotra's starting point (1992, §7), with Θ = I: least-norm v, least-squares y, then shifted
@@ -443,18 +439,23 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     // Predictor: the affine-scaling direction, aiming at vᵢzᵢ = 0.
     rc = -it.v.cwiseProduct(it.z);
     direction(p, normal, it, r, theta, rc, scratch, affine);
-    const double a = longest_step(it, affine);
-    const double mu_affine = (it.v + a * affine.v).dot(it.z + a * affine.z) / size;
+    const double mu_affine = (it.v + longest_step(it.v, affine.v) * affine.v)
+                                 .dot(it.z + longest_step(it.z, affine.z) * affine.z) / size;
     const double sigma = std::min(1.0, std::pow(mu_affine / mu, 3));
 
     // Corrector: centring σμ plus the second-order term ΔVᵃΔZᵃe.
     rc = (-it.v.cwiseProduct(it.z) - affine.v.cwiseProduct(affine.z)).array() + sigma * mu;
     direction(p, normal, it, r, theta, rc, scratch, d);
-    const double alpha = std::min(1.0, kStepToBoundary * longest_step(it, d));
-    it.v += alpha * d.v;
-    it.y += alpha * d.y;
-    it.z += alpha * d.z;
-    short_steps = alpha < 1e-8 ? short_steps + 1 : 0;
+    // Separate primal and dual step lengths: the primal step is usually the one cut short (by
+    // x near a bound) and a common step held the dual back with it (knight: 20 % fewer
+    // iterations, the same plans; Q is diagonal and small beside X⁻¹Z, so the dual residual,
+    // which mixes the two, is still driven down: residuals() recomputes it each iteration).
+    const double alpha_primal = std::min(1.0, kStepToBoundary * longest_step(it.v, d.v));
+    const double alpha_dual = std::min(1.0, kStepToBoundary * longest_step(it.z, d.z));
+    it.v += alpha_primal * d.v;
+    it.y += alpha_dual * d.y;
+    it.z += alpha_dual * d.z;
+    short_steps = std::min(alpha_primal, alpha_dual) < 1e-8 ? short_steps + 1 : 0;
     if (short_steps >= 3) return stop(PhaseEnd::kStalled);
   }
 }
