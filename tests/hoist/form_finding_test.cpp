@@ -191,7 +191,8 @@ TEST(FormFinding, ALoopRoundABoxSlidesIntoATentWithOneTension) {
   }
   const Vec3 leg = (x[loop[3]] - x[apex]).normalized();
   EXPECT_NEAR(2 * t * -leg.z(), weight, 1e-4 * weight);
-  EXPECT_EQ(s.tension[3], s.tension[4]);  // a symmetric tent
+  // A symmetric tent: the same tension both sides, to rounding (they differ in the last bit).
+  EXPECT_NEAR(s.tension[3], s.tension[4], 1e-12 * weight);
 }
 
 // A rope lying loose on the box's top, pulled up at its middle, is tied to nothing: on the
