@@ -448,8 +448,9 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     direction(p, normal, it, r, theta, rc, scratch, d);
     // Separate primal and dual step lengths: the primal step is usually the one cut short (by
     // x near a bound) and a common step held the dual back with it (knight: 20 % fewer
-    // iterations, the same plans; Q is diagonal and small beside X⁻¹Z, so the dual residual,
-    // which mixes the two, is still driven down: residuals() recomputes it each iteration).
+    // iterations, the same plans). The dual residual mixes the two steps (through Qx), so it
+    // no longer shrinks by a known factor; the stopping test reads it as recomputed each
+    // iteration, so a run it kept from converging would end without a verdict, not a wrong one.
     const double alpha_primal = std::min(1.0, kStepToBoundary * longest_step(it.v, d.v));
     const double alpha_dual = std::min(1.0, kStepToBoundary * longest_step(it.z, d.z));
     it.v += alpha_primal * d.v;
