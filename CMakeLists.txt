@@ -91,7 +91,7 @@ target_compile_options(ropenet_milp PRIVATE ${ROPENET_WARNINGS})
 # --- stages, report, pipeline --------------------------------------------------------------
 file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
   src/intake/*.cpp src/loops/*.cpp src/field/*.cpp src/trace/*.cpp src/network/*.cpp src/tighten/*.cpp src/hoist/*.cpp src/assembly/*.cpp src/report/*.cpp src/batch/*.cpp
-  src/backends/*.cpp src/backends/qp/*.cpp src/pipeline.cpp)
+  src/backends/*.cpp src/backends/qp/*.cpp src/repair/*.cpp src/pipeline/*.cpp)
 add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
 target_include_directories(ropenet_lib PRIVATE src)
 target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree ropenet_milp nlohmann_json::nlohmann_json)

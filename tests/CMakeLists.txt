@@ -18,7 +18,7 @@ function(ropenet_test_folder name)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(folder core intake loops field trace network tighten hoist assembly report cli batch pipeline)
+foreach(folder core intake loops field trace network tighten hoist repair assembly report cli batch pipeline)
   ropenet_test_folder(${folder})
 endforeach()
 

@@ -98,8 +98,8 @@ void add_run_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("--seed", a.options.seed, "random seed")->capture_default_str();
   cmd->add_option("--threads", a.options.threads, "worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--target-faces", a.options.target_faces, "remeshing target, faces")->capture_default_str();
-  cmd->add_option("--reinforcement-rounds", a.options.reinforcement_rounds,
-                  "rounds of loop reinforcement when no plan is safe (paper 5.2)")->capture_default_str();
+  cmd->add_option("--repair-budget", a.options.repair_budget,
+                  "repair tries in all: nets chosen again, reinforcement loops (0 = none)")->capture_default_str();
   cmd->add_option("--max-input-faces", a.options.max_input_faces, "larger inputs are refused")->capture_default_str();
   cmd->add_option("--sdf-clusters", a.options.sdf_clusters, "SDF levels k of the segmentation (paper 4.1)")->capture_default_str();
   cmd->add_option("--sdf-smoothing", a.options.sdf_smoothing, "graph-cut smoothing of the segmentation")->capture_default_str();

@@ -18,6 +18,7 @@
 #include "ropenet/hoist/plan.h"
 #include "ropenet/loops/key_loops.h"
 #include "ropenet/network/select_curves.h"
+#include "ropenet/repair/repair.h"
 #include "ropenet/tighten/tighten.h"
 #include "ropenet/trace/assistant_curves.h"
 
@@ -48,6 +49,7 @@ struct RunResult {
   std::vector<int> selected_curves;    ///< trace indices of the assistant curves in the net
   std::vector<int> excluded_curves;    ///< left out of the selection: through knots that did not settle
   std::vector<int> excluded_loops;     ///< key loops left out: crossing at a knot that did not settle
+  std::vector<Attempt> attempts;       ///< every repair try, in order (kept or not)
   std::optional<TightenStats> tightening;  ///< figures of the tightening
   std::vector<Stage> completed;        ///< stages run to the end, in order
   std::optional<RopeGraph> net;        ///< the rope net once a stage has built one

@@ -232,6 +232,15 @@ json trace_summary_json(const TraceResult& tr) {
           {"dropped_stuck", s.stuck}};
 }
 
+// Every repair try, in order (docs/output-format.md, "attempts").
+json attempts_json(const std::vector<Attempt>& attempts) {
+  json a = json::array();
+  for (const Attempt& t : attempts)
+    a.push_back({{"stage", t.stage}, {"reason", t.reason}, {"proposal", t.proposal}, {"outcome", t.outcome},
+                 {"seconds", t.seconds}});
+  return a;
+}
+
 json selection_json(const SelectStats& s) {
   return {{"candidates", s.candidates},         {"selected", s.selected},
           {"ending_loops", s.ending_loops},     {"loop_nodes", s.loop_nodes},
@@ -372,6 +381,7 @@ json result_json(const RunResult& r) {
     if (r.hoist_stats) j["hoist"]["planning"] = hoist_stats_json(*r.hoist_stats, frame);
   }
   j["metrics"] = metrics_json(r);
+  j["attempts"] = attempts_json(r.attempts);
   if (r.loops) {
     j["key_loops"] = key_loops_json(*r.loops, frame);
     j["key_loops_summary"] = key_loops_summary_json(*r.loops);

@@ -352,7 +352,7 @@ TEST(HoistPlan, APieceInTheAirThatLandsOnAnEdgeBearsOnTheFacesBeyondIt) {
   // landing point alone no pair held. (The first net's statics: no reinforcement round.)
   RunOptions opt;
   opt.mass_kg = 100;
-  opt.reinforcement_rounds = 0;
+  opt.repair_budget = 0;
   const RunResult r = hoisted("shape:mug", opt);
   ASSERT_TRUE(r.hoist_stats.has_value());
   EXPECT_GT(r.hoist_stats->feasible_pairs, r.hoist_stats->solved_pairs / 2);

@@ -57,13 +57,13 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   opt.mass_kg = 250;
   opt.stop_after = Stage::kHoist;
   const RawMesh dumbbell = load_input("shape:dumbbell");
-  opt.reinforcement_rounds = 0;
+  opt.repair_budget = 0;
   const RunResult plain = run_pipeline(dumbbell, "shape:dumbbell", opt);
   ASSERT_TRUE(plain.hoist.has_value());
   EXPECT_FALSE(plain.hoist->valid);
   EXPECT_EQ(plain.loops->count(LoopSource::kReinforcement), 0);
 
-  opt.reinforcement_rounds = 2;
+  opt.repair_budget = RunOptions{}.repair_budget;
   const RunResult reinforced = run_pipeline(dumbbell, "shape:dumbbell", opt);
   ASSERT_TRUE(reinforced.hoist.has_value());
   EXPECT_TRUE(reinforced.hoist->valid);
@@ -72,7 +72,7 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   EXPECT_LE(reinforced.hoist->max_stress_pa, reinforced.hoist->material.yield_pa);
   EXPECT_GT(reinforced.net->num_edges(), 0);
   bool timed = false;
-  for (const StageTiming& t : reinforced.timings) timed |= t.stage == "reinforce";
+  for (const StageTiming& t : reinforced.timings) timed |= t.stage == "repair";
   EXPECT_TRUE(timed);
 }
 
@@ -113,13 +113,24 @@ TEST(Pipeline, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnots
   EXPECT_TRUE(r.tightening->converged);
   EXPECT_TRUE(r.tightening->layout_kept);
   EXPECT_GE(r.selection->reselections, 1);
+  // Every try is recorded, within the budget; the kept ones are the nets chosen again.
+  ASSERT_FALSE(r.attempts.empty());
+  EXPECT_LE(static_cast<int>(r.attempts.size()), opt.repair_budget);
+  EXPECT_EQ(r.attempts.front().stage, "tighten");
+  int kept = 0;
+  for (const Attempt& a : r.attempts) {
+    EXPECT_FALSE(a.reason.empty());
+    EXPECT_FALSE(a.proposal.empty());
+    kept += a.outcome.rfind("kept", 0) == 0;
+  }
+  EXPECT_EQ(kept, r.selection->reselections);
   EXPECT_EQ(r.selection->excluded_curves, static_cast<int>(r.excluded_curves.size()));
   ASSERT_FALSE(r.excluded_curves.empty());
   for (int c : r.excluded_curves)
     EXPECT_EQ(std::count(r.selected_curves.begin(), r.selected_curves.end(), c), 0) << "curve " << c;
   expect_written_result_valid(r, "chosen_again");
 
-  opt.reselections = 0;
+  opt.repair_budget = 0;
   EXPECT_THROW(run_pipeline(can, "shape:watering_can", opt), NoNetError);
 }
 
@@ -143,7 +154,11 @@ TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
-  EXPECT_NE(facts.notes.find("reinforcement round 1:"), std::string::npos) << facts.notes;  // one was tried
+  ASSERT_FALSE(r.attempts.empty());  // reinforcement was tried, and none of it kept
+  for (const Attempt& a : r.attempts) {
+    EXPECT_EQ(a.stage, "hoist");
+    EXPECT_EQ(a.outcome.rfind("not kept", 0), 0u) << a.outcome;
+  }
   EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
   EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 0);
   EXPECT_EQ(facts.numbers.at("knots"), r.net->num_nodes());
@@ -161,7 +176,11 @@ TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
   LastFacts facts;
   const RunResult r = run_pipeline(load_input("shape:mug"), "shape:mug", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
-  EXPECT_NE(facts.notes.find("at a third of their length instead"), std::string::npos) << facts.notes;
+  // The midpoint's loop was tried first, both ways, and not kept; a later try was.
+  ASSERT_GE(r.attempts.size(), 3u);
+  EXPECT_EQ(r.attempts[0].outcome.rfind("not kept", 0), 0u);
+  EXPECT_EQ(r.attempts[1].outcome.rfind("not kept", 0), 0u);
+  EXPECT_EQ(r.attempts.back().outcome.rfind("kept", 0), 0u);
   EXPECT_TRUE(r.hoist->valid);
   EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
   EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);

@@ -19,7 +19,7 @@ TEST(ResultIo, JsonHasTheFormatFields) {
   const RunResult r = testing::great_circle_result();
   const auto j = nlohmann::json::parse(result_to_json(r));
   for (const char* key : {"format", "tool", "input", "up", "units", "normalization", "surface",
-                          "nodes", "edges", "rotation", "circuit", "metrics", "timings_s"})
+                          "nodes", "edges", "rotation", "circuit", "metrics", "attempts", "timings_s"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["format"], "ropenet-1");
   EXPECT_EQ(j["nodes"].size(), 2u);

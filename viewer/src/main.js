@@ -435,6 +435,17 @@ function fillPanel(model) {
   }
   fillList($('plan'), plan);
 
+  // Repair tries (ropenet.json "attempts"): what was wrong, what each try changed, what came of it.
+  const attempts = r.attempts ?? [];
+  $('repair-section').hidden = attempts.length === 0;
+  const kept = attempts.filter((a) => a.outcome.startsWith('kept')).length;
+  $('repair-summary').textContent = `${attempts.length} ${attempts.length === 1 ? 'try' : 'tries'}, ${kept} kept.`;
+  $('repair-list').replaceChildren(...attempts.map((a) => {
+    const li = document.createElement('li');
+    li.textContent = `${a.stage}: ${a.reason} — ${a.proposal} → ${a.outcome} (${fmt(a.seconds)} s)`;
+    return li;
+  }));
+
   // Edges.
   const tbody = $('edge-table').querySelector('tbody');
   tbody.replaceChildren();

@@ -41,16 +41,16 @@ struct RunOptions {
   /// simplified to target_faces by the remeshing, but reading and cleaning them first costs
   /// memory in proportion (about 0.5 kB per face).
   long max_input_faces = 5000000;
-  /// Rounds of loop reinforcement (paper §5.2) when no plan keeps the ropes under the limit.
-  int reinforcement_rounds = 2;
   /// Branch-and-bound subproblems per solve of the curve selection (a count, not a time, so
-  /// the net does not depend on the machine). Reinforcement rounds make the net again with
-  /// reinforcement_node_limit instead: a round is tried, and kept only if it plans better.
+  /// the net does not depend on the machine). A repair try that makes the net again around
+  /// reinforcement loops uses reinforcement_node_limit instead: such a try is only kept if it
+  /// plans better, so it need not be solved as far as the first net.
   long selection_node_limit = 10000;
   long reinforcement_node_limit = 2000;
-  /// A net that does not settle when tightened is chosen again, at most this many times,
-  /// without the assistant curves through its unsettled knots (0 in reinforcement rounds).
-  int reselections = 7;
+  /// Repair tries in all (docs/method/repair.md): nets chosen again without the curves or key
+  /// loops through knots that do not settle, and reinforcement loops where no plan is safe.
+  /// Each try runs the selection or the tightening and the stages after it again. 0: none.
+  int repair_budget = 20;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)

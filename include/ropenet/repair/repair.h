@@ -1,0 +1,142 @@
+// The repair policy (DESIGN §1): when a stage fails or its result is weak — a net that does
+// not settle when tightened, a hoisting plan that is not safe — the repair, not the pipeline
+// and not the stage, decides what to change and from which stage the net is made again. Each
+// try is data (an Attempt, written to ropenet.json), and one budget bounds them all.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ropenet/core/mesh.h"
+#include "ropenet/core/params.h"
+#include "ropenet/field/cross_field.h"
+#include "ropenet/hoist/plan.h"
+#include "ropenet/loops/key_loops.h"
+#include "ropenet/network/select_curves.h"
+#include "ropenet/tighten/tighten.h"
+#include "ropenet/trace/assistant_curves.h"
+
+namespace ropenet {
+
+/// One try of the repair loop, as written to ropenet.json's `attempts`.
+struct Attempt {
+  std::string stage;     ///< the stage whose failure or weak result it answers ("tighten", "hoist")
+  std::string reason;    ///< what was wrong with the net it started from
+  std::string proposal;  ///< what it changed
+  std::string outcome;   ///< "kept: …" or "not kept: …", and why
+  double seconds = 0;    ///< wall time of the stages it ran
+};
+
+/// A net through the net-making stages (selection, tightening, hoist planning): what it is made
+/// from, how far it got, and the repairs it carries. Plain data: the pipeline makes one per
+/// try, the repair reads them.
+struct NetState {
+  KeyLoopsResult loops;               ///< the key loops it is made around (reinforcement loops appended)
+  CrossField field;                   ///< aligned to those loops
+  TraceResult curves;                 ///< traced in that field
+  std::vector<int> excluded_curves;   ///< trace indices left out of the selection
+  std::vector<int> excluded_loops;    ///< key-loop indices left out of the selection
+  std::optional<SelectResult> selection;  ///< the chosen net, untightened
+  std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
+  std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
+  std::optional<HoistResult> hoist;   ///< once planned
+  std::string failure;                ///< why a stage could not make its part (NoNetError), if one could not
+  int reselections = 0;               ///< times chosen again without curves or loops
+  int reinforcement_rounds = 0;       ///< reinforcement tries kept (paper §5.2)
+  int tied_in = 0;                    ///< of those, loops tied into the net as it stood
+  /// Wall time of each stage that made this net, in order (those it shares with the net it
+  /// was made from included).
+  std::vector<std::pair<Stage, double>> stage_seconds;
+};
+
+/// What one try changes, and so the first stage it runs again.
+struct Proposal {
+  enum class Kind {
+    kLeaveOut,      ///< choose the net again without some curves or key loops (from selection)
+    kRemakeAround,  ///< add key loops; make the net again around them (from the cross field)
+    kTieIn,         ///< tie loops into the tightened net as it stands (from tightening)
+  };
+  Kind kind = Kind::kLeaveOut;
+  Stage answers = Stage::kTighten;    ///< the stage whose result it repairs
+  std::vector<int> leave_out_curves;  ///< kLeaveOut: added to the curves left out
+  std::vector<int> leave_out_loops;   ///< kLeaveOut: added to the key loops left out
+  std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops
+  std::string reason;                 ///< what is wrong with the current net
+  std::string text;                   ///< what the try changes, for a person
+  Stage first_stage() const;
+};
+
+struct NetRepairOptions {
+  /// Tries in all, of every kind (--repair-budget). Each runs at least selection or tightening
+  /// again; the count bounds the run's work independently of the machine. 0: no repair.
+  int budget = 20;
+  /// Unit frame: an assistant curve or key loop passing within this of a knot goes through it
+  /// (the knot's size: kKnotSizeRadii rope clearances).
+  double knot_reach = 0.03;
+  double rope_clearance = 0.005;      ///< unit frame, for the reinforcement loops' placement
+  bool reinforce = true;              ///< repair unsafe plans too (false: only nets that do not settle)
+};
+
+/// The object the repairs are computed on (unit frame).
+struct NetRepairScene {
+  const TriMesh* surface = nullptr;
+  Vec3 center_of_gravity = Vec3::Zero();
+  Vec3 up = Vec3(0, 0, 1);
+};
+
+/// The repair loop's policy, one per run. `next` proposes the next try on the current net (none:
+/// the net is final, good or not); `judge` says whether the try's net replaces the current one.
+/// The policy (docs/method/repair.md):
+/// - a tightened net that does not settle: leave out the assistant curves through its unsettled
+///   knots (all together, else each of the first three alone); when the net chosen again fails
+///   as the one before, leave out one key loop crossing at such a knot instead;
+/// - a plan that is not safe: reinforcement loops (paper §5.2) through the overloaded edges
+///   at half, a third and two thirds of their length — or, where no anchor pair holds the net,
+///   one loop over the top — each made into the net again and tied into the net as it stands,
+///   in the order likelier to help; kept only if its plan is better.
+class NetRepair {
+ public:
+  NetRepair(const NetRepairScene& scene, const NetRepairOptions& options);
+
+  /// The next try on `current`, or none.
+  std::optional<Proposal> next(const NetState& current, std::vector<std::string>* notes = nullptr);
+  /// Whether `tried` (made from `current` by `proposal`) replaces it; records the attempt.
+  bool judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds);
+
+  const std::vector<Attempt>& attempts() const { return attempts_; }
+  /// Budget left (tries).
+  int tries_left() const { return options_.budget - static_cast<int>(attempts_.size()); }
+
+ private:
+  void propose_leave_outs(const NetState& current);
+  void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
+
+  NetRepairScene scene_;
+  NetRepairOptions options_;
+  std::vector<Attempt> attempts_;
+  std::deque<Proposal> queue_;          ///< the tries left for the current net's trouble
+  bool exhausted_ = false;              ///< nothing more to try on the current net
+  std::optional<TightenStats> before_;  ///< the failure of the net chosen before this one
+  bool leaving_out_loops_ = false;      ///< the queue leaves out key loops (the net came back the same)
+  int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
+};
+
+/// Whether a net's plan is better than another's: safe, or holding where the other does not,
+/// or holding with a smaller maximum stress.
+bool plans_better(const HoistResult& next, const HoistResult& before);
+
+// --- diagnosis: where a net's trouble is (exposed for tests) ---------------------------------
+
+/// The selected assistant curves that pass within `reach` of one of `knots` of the selected
+/// net. A knot no curve passes (a cap's, or a crossing of key loops) stands for the knots its
+/// edges lead to. Sorted.
+std::vector<int> curves_through(const SelectResult& selection, const TraceResult& curves, const std::vector<int>& knots,
+                                double reach);
+/// The key loops that cross at any of `knots`: two or more loops passing within `reach`.
+std::vector<int> loops_crossing_at(const RopeGraph& net, const std::vector<KeyLoop>& loops, const std::vector<int>& knots,
+                                   double reach);
+
+}  // namespace ropenet

@@ -1,0 +1,261 @@
+// The stages as the pipeline calls them (stage_calls.h).
+#include "pipeline/stage_calls.h"
+
+#include <iomanip>
+#include <sstream>
+
+#include "ropenet/core/errors.h"
+#include "ropenet/core/signed_distance.h"
+#include "ropenet/hoist/materials.h"
+#include "ropenet/pipeline.h"
+#include "ropenet/tighten/net_metrics.h"
+
+namespace ropenet {
+namespace {
+
+std::string fixed(double x, int digits) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << x;
+  return o.str();
+}
+
+// Tightness (eq. 14) and penetration of the tightened net, into its stats.
+void measure_tightened_net(const TriMesh& surface, TightenResult& t, double clearance) {
+  const SurfaceDistance distance(surface);
+  TightnessOptions to;
+  to.clearance = clearance;
+  to.contact = clearance + 1e-3;
+  to.spacing = mean_edge_length(surface);
+  const Tightness tight = net_tightness(distance, t.graph, to);
+  TightenStats& st = t.stats;
+  st.tightness_max = tight.max;
+  st.tightness_min = tight.min;
+  st.tightness_mean = tight.mean;
+  st.tightness_edges = tight.sampled_edges;
+  st.tightness_step = to.step;
+  st.max_penetration = max_penetration(distance, t.graph);
+}
+
+// Why a tightened net may not be written (DESIGN §6: it keeps its layout and balances its
+// knots); empty if it may.
+std::string unwritable_reason(const TightenStats& st, const TightenOptions& used) {
+  if (!st.layout_kept) return "tightening changed the net's layout (a rope slid across a knot); not written";
+  if (!st.converged)
+    return "tightening stopped short of force balance (max knot residual " +
+           std::to_string(st.max_residual).substr(0, 6) + " > " + std::to_string(used.residual_tol) +
+           "); not written";
+  if (st.bent_points > 0)
+    return "tightening left " + std::to_string(st.bent_points) + " rope point(s) bending in mid-air; not written";
+  return "";
+}
+
+void tell_hoist(const HoistResult& h, Progress* progress) {
+  const HoistStats& st = h.stats;
+  progress->note(std::to_string(st.candidate_pairs) + " candidate anchor pairs, " + std::to_string(st.solved_pairs) +
+                 " solved, " + std::to_string(st.feasible_pairs) + " hold, " + std::to_string(st.safe_pairs) +
+                 " under the limit; lift height " + std::to_string(st.lift_height).substr(0, 4) + ", max stress " +
+                 std::to_string(st.max_stress_ratio).substr(0, 5) + " of the limit");
+  if (st.slid_pairs > 0)
+    progress->note(std::to_string(st.slid_pairs) + " pairs slid on the object (no other statics held them), " +
+                   std::to_string(st.slid_held) + " hold");
+  if (h.found) {
+    const HoistPlan& p = h.plan;
+    std::string note = "slings cut to " + fixed(p.sling_length_m[0], 3) + " m and " + fixed(p.sling_length_m[1], 3) + " m";
+    if (p.unleveled_tilt_deg > 0)
+      note += ", one shortened to level the object (it would hang " + fixed(p.unleveled_tilt_deg, 1) +
+              "° off level); it hangs " + fixed(p.tilt_deg, 1) + "° off level across the slings' plane";
+    else if (p.loaded_shape)
+      note += "; it hangs " + fixed(p.tilt_deg, 1) + "° off level";
+    progress->note(note);
+  }
+  progress->fact("candidate_pairs", st.candidate_pairs);
+  progress->fact("feasible_pairs", st.feasible_pairs);
+  if (st.feasible_pairs > 0) progress->fact("max_stress_ratio", st.max_stress_ratio);
+  progress->fact("hoist_valid", h.plan.valid ? "yes" : "no");
+}
+
+}  // namespace
+
+void check_run_options(const RunOptions& options, const RawMesh& input, const std::string& input_path) {
+  if (options.k1 < 1 || options.k2 < options.k1) throw UsageError("--k1 and --k2 must satisfy 1 <= k1 <= k2");
+  if (!(options.rope_diameter_mm > 0)) throw UsageError("--rope-diameter-mm must be positive");
+  if (!find_material(options.material))
+    throw UsageError("unknown --material '" + options.material + "' (known: " + material_names() + ")");
+  if (!(options.lift_height > 0)) throw UsageError("--lift-height must be positive");
+  if (!(options.friction >= 0 && options.friction <= 2)) throw UsageError("--friction must be between 0 and 2");
+  if (!(options.design_factor >= 1)) throw UsageError("--design-factor must be at least 1");
+  if (options.sdf_clusters < 2 || options.sdf_clusters > 20) throw UsageError("--sdf-clusters must be between 2 and 20");
+  if (!(options.sdf_smoothing >= 0 && options.sdf_smoothing <= 10))
+    throw UsageError("--sdf-smoothing must be between 0 and 10");
+  if (options.repair_budget < 0) throw UsageError("--repair-budget must not be negative");
+  if (options.max_input_faces < 1) throw UsageError("--max-input-faces must be positive");
+  if (static_cast<long>(input.polygons.size()) > options.max_input_faces)
+    throw InputError(input.source.empty() ? input_path : input.source, 0,
+                     std::to_string(input.polygons.size()) + " faces, over the limit of " +
+                         std::to_string(options.max_input_faces) + " (--max-input-faces)");
+}
+
+IntakeResult call_intake(const RawMesh& input, const RunOptions& o, Progress* progress) {
+  IntakeOptions io;
+  io.target_faces = o.target_faces;
+  io.up = o.up;
+  io.height_m = o.height_m;
+  io.unit_m = o.unit_m;
+  io.mass_kg = o.mass_kg;
+  io.density_kg_m3 = o.density_kg_m3;
+  io.repair.forced_alpha_unit = o.envelope;
+  IntakeResult intake = compute_intake(input, io, progress);
+  if (progress) {
+    progress->fact("faces_in", intake.input_faces);
+    progress->fact("repair", intake.repair);
+    progress->fact("meters_per_unit_frame", intake.meters_per_unit / intake.frame.scale);
+  }
+  return intake;
+}
+
+KeyLoopsResult call_key_loops(const IntakeResult& intake, const RunOptions& o, Progress* progress) {
+  KeyLoopsOptions lo;
+  lo.sdf.threads = o.threads;
+  lo.segmentation.clusters = o.sdf_clusters;
+  lo.segmentation.smoothing = o.sdf_smoothing;
+  KeyLoopsResult loops = compute_key_loops(intake.surface, lo);
+  if (progress) {
+    for (const std::string& note : loops.notes) progress->note(note);
+    progress->fact("key_loops", loops.loops.size());
+  }
+  return loops;
+}
+
+CrossField call_cross_field(const IntakeResult& intake, const std::vector<KeyLoop>& loops, Progress* progress) {
+  CrossField field = compute_cross_field(intake.surface, loops);
+  if (progress) progress->note(std::to_string(field.singularities.size()) + " singularities");
+  return field;
+}
+
+TraceResult call_assistant_curves(const IntakeResult& intake, const std::vector<KeyLoop>& loops,
+                                  const CrossField& field, const RunOptions& options, Progress* progress) {
+  TraceOptions to;
+  to.threads = options.threads;
+  TraceResult curves = trace_assistant_curves(intake.surface, loops, field, to);
+  if (progress)
+    progress->note(std::to_string(curves.stats.kept) + " of " + std::to_string(curves.stats.traced) +
+                   " assistant curves kept");
+  return curves;
+}
+
+SelectResult call_selection(const IntakeResult& intake, const NetState& net, long node_limit, const RunOptions& options,
+                            Progress* progress) {
+  SelectOptions so;
+  so.rope_radius = rope_clearance_unit(intake, options);
+  so.k1 = options.k1;
+  so.k2 = options.k2;
+  so.seed = options.seed;
+  so.node_limit = node_limit;
+  so.excluded_curves = net.excluded_curves;
+  so.excluded_loops = net.excluded_loops;
+  SelectResult sel = select_rope_net(intake.surface, net.loops.loops, net.curves, so);
+  if (progress) {
+    progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +
+                   " rope edges from " + std::to_string(sel.stats.selected) + " of " +
+                   std::to_string(sel.stats.candidates) + " curves (" + std::to_string(sel.stats.rounds) + " solves)");
+    for (const std::string& r : sel.stats.relaxations) progress->note("relaxed: " + r);
+    progress->fact("knots", sel.graph.num_nodes());
+    progress->fact("rope_length_unit", sel.graph.total_length());
+  }
+  return sel;
+}
+
+TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
+                              Progress* progress, std::string& unwritable) {
+  TightenOptions to;
+  to.rope_radius = rope_clearance_unit(intake, options);
+  to.friction = options.friction;
+  TightenResult t = tighten_net(intake.surface, net, to);
+  const TightenStats& st = t.stats;
+  if (progress) {
+    progress->note("rope " + std::to_string(st.length_before).substr(0, 6) + " → " +
+                   std::to_string(st.length_after).substr(0, 6) + " (unit frame), max knot residual " +
+                   std::to_string(st.max_residual).substr(0, 6) + ", " + std::to_string(st.rounds) +
+                   " rounds of knot moves");
+    progress->fact("rope_length_unit", st.length_after);
+    progress->fact("max_knot_residual", st.max_residual);
+  }
+  unwritable = unwritable_reason(st, to);
+  if (!unwritable.empty()) return t;
+  measure_tightened_net(intake.surface, t, to.rope_radius);
+  if (progress) {
+    progress->fact("max_penetration_unit", t.stats.max_penetration);
+    if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+  }
+  return t;
+}
+
+HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress) {
+  HoistOptions ho;
+  ho.material = options.material;
+  ho.rope_diameter_m = options.rope_diameter_mm / 1000.0;
+  ho.design_factor = options.design_factor;
+  ho.lift_height = options.lift_height;
+  ho.friction = options.friction;
+  ho.threads = options.threads;
+  ho.rope_radius = rope_clearance_unit(intake, options);
+  ho.meters_per_unit = intake.meters_per_unit / intake.frame.scale;
+  HoistResult h = plan_hoist(intake.surface, net, intake.center_of_gravity, intake.up, intake.mass_kg, ho);
+  if (progress) tell_hoist(h, progress);
+  return h;
+}
+
+AssemblyGuide call_assembly(const IntakeResult& intake, RopeGraph& net, const RunOptions& options, Progress* progress) {
+  // From the highest knot: the one a rigger working from above reaches first.
+  const CircuitResult circuit = rope_circuit(net, highest_knot(net, intake.up));
+  net.circuit = circuit.steps;
+  AssemblyGuide guide = make_assembly_guide(net, circuit, intake.meters_per_unit / intake.frame.scale,
+                                            options.rope_diameter_mm / 1000.0);
+  if (progress)
+    progress->note("one rope through " + std::to_string(circuit.steps.size()) + " edges from knot " +
+                   std::to_string(circuit.start_knot) + " (" + std::to_string(circuit.switches) +
+                   " pairings switched); cut " + std::to_string(guide.cut_length_m).substr(0, 5) + " m");
+  return guide;
+}
+
+TieInOptions tie_in_options(const IntakeResult& intake, const RunOptions& options) {
+  TieInOptions tie;
+  tie.clearance = rope_clearance_unit(intake, options);
+  tie.min_gap = kKnotSizeRadii * tie.clearance;
+  tie.max_rise = tie.min_gap;
+  return tie;
+}
+
+NetRepairOptions repair_options(const IntakeResult& intake, const RunOptions& options) {
+  NetRepairOptions ro;
+  ro.budget = options.repair_budget;
+  ro.rope_clearance = rope_clearance_unit(intake, options);
+  ro.knot_reach = kKnotSizeRadii * ro.rope_clearance;
+  return ro;
+}
+
+void tell_net_facts(const NetState& net, Progress* progress) {
+  if (!progress) return;
+  progress->fact("key_loops", net.loops.loops.size());
+  const RopeGraph* graph = net.tightened ? &net.tightened->graph : net.selection ? &net.selection->graph : nullptr;
+  if (graph) {
+    progress->fact("knots", graph->num_nodes());
+    progress->fact("rope_length_unit", graph->total_length());
+  }
+  if (net.tightened) {
+    const TightenStats& st = net.tightened->stats;
+    progress->fact("max_knot_residual", st.max_residual);
+    if (net.unwritable.empty()) {
+      progress->fact("max_penetration_unit", st.max_penetration);
+      if (st.tightness_edges > 0) progress->fact("tightness", st.tightness_max);
+    }
+  }
+  if (net.hoist) {
+    progress->fact("candidate_pairs", net.hoist->stats.candidate_pairs);
+    progress->fact("feasible_pairs", net.hoist->stats.feasible_pairs);
+    if (net.hoist->stats.feasible_pairs > 0) progress->fact("max_stress_ratio", net.hoist->stats.max_stress_ratio);
+    progress->fact("hoist_valid", net.hoist->plan.valid ? "yes" : "no");
+  }
+}
+
+}  // namespace ropenet

@@ -1,0 +1,57 @@
+// The stages as the pipeline calls them: each stage's options taken from the run's, its figures
+// told to the progress log. Plain functions of their inputs; none keeps state.
+#pragma once
+
+#include <string>
+
+#include "ropenet/assembly/instructions.h"
+#include "ropenet/core/params.h"
+#include "ropenet/core/progress.h"
+#include "ropenet/repair/repair.h"
+#include "ropenet/intake/intake.h"
+#include "ropenet/network/tie_in_loop.h"
+
+namespace ropenet {
+
+/// Rejects options no stage can work with (UsageError) and inputs over the size limit (InputError).
+void check_run_options(const RunOptions& options, const RawMesh& input, const std::string& input_path);
+
+IntakeResult call_intake(const RawMesh& input, const RunOptions& options, Progress* progress);
+KeyLoopsResult call_key_loops(const IntakeResult& intake, const RunOptions& options, Progress* progress);
+CrossField call_cross_field(const IntakeResult& intake, const std::vector<KeyLoop>& loops, Progress* progress);
+TraceResult call_assistant_curves(const IntakeResult& intake, const std::vector<KeyLoop>& loops,
+                                  const CrossField& field, const RunOptions& options, Progress* progress);
+/// Curve selection (eqs. 2–9) without the net's left-out curves and loops, at most `node_limit`
+/// branch-and-bound subproblems per solve. Throws NoNetError.
+SelectResult call_selection(const IntakeResult& intake, const NetState& net, long node_limit, const RunOptions& options,
+                            Progress* progress);
+/// Tightening (paper §5.1), measured (tightness eq. 14, penetration) where the net may be
+/// written; `unwritable` says why it may not (empty if it may).
+TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
+                              Progress* progress, std::string& unwritable);
+HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress);
+/// The rope's circuit (paper §5.3) into `net`, from the highest knot, and the guide.
+AssemblyGuide call_assembly(const IntakeResult& intake, RopeGraph& net, const RunOptions& options, Progress* progress);
+
+/// The tie-in of reinforcement loops into a tightened net (the knot size apart from its knots).
+TieInOptions tie_in_options(const IntakeResult& intake, const RunOptions& options);
+/// The repair's options from the run's.
+NetRepairOptions repair_options(const IntakeResult& intake, const RunOptions& options);
+
+/// Progress that passes notes on and keeps facts back: a repair try that is not kept must not
+/// leave its knots or lengths in the log (the kept net's facts are told at the end).
+class NotesOnly : public Progress {
+ public:
+  explicit NotesOnly(Progress* to) : to_(to) {}
+  void note(const std::string& text) override {
+    if (to_) to_->note(text);
+  }
+
+ private:
+  Progress* to_;
+};
+
+/// The facts of the net a run ends with.
+void tell_net_facts(const NetState& net, Progress* progress);
+
+}  // namespace ropenet

@@ -1,0 +1,256 @@
+// The repair policy: what to change when a net does not settle or its plan is not safe
+// (docs/method/repair.md).
+#include "ropenet/repair/repair.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/polyline.h"
+#include "ropenet/loops/reinforcement_loops.h"
+
+namespace ropenet {
+namespace {
+
+std::string shortened(double x, int chars) { return std::to_string(x).substr(0, chars); }
+
+bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+std::string list_text(const std::vector<int>& items) {
+  std::string s;
+  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + std::to_string(items[i]);
+  return s;
+}
+
+// Whether a net chosen again failed as the one before: the same worst residual at the same
+// length (relative tolerances well above the tightening's own round-off).
+bool comes_back_the_same(const TightenStats& now, const TightenStats& before) {
+  return std::abs(now.max_residual - before.max_residual) <= 1e-6 * now.max_residual &&
+         std::abs(now.length_after - before.length_after) <= 1e-3 * now.length_after;
+}
+
+bool none_held(const HoistResult& h) { return h.stats.feasible_pairs == 0; }
+
+// The points at fraction `at` of their length of the edges over the limit in the plan.
+std::vector<Vec3> overloaded_points(const RopeGraph& net, const HoistPlan& plan, double at) {
+  std::vector<Vec3> points;
+  for (size_t e = 0; e < plan.edge_stress_pa.size() && e < net.edges.size(); ++e)
+    if (plan.edge_stress_pa[e] > plan.material.yield_pa) {
+      const Polyline& line = net.edges[e].polyline;
+      points.push_back(point_at_arc_length(line, at * polyline_length(line)));
+    }
+  return points;
+}
+
+// Where a try's net stands, for its outcome.
+std::string net_outcome(const NetState& s) {
+  if (!s.failure.empty()) return s.failure;
+  if (!s.unwritable.empty()) return s.unwritable;
+  if (!s.hoist) return "tightened, " + std::to_string(s.tightened ? s.tightened->graph.num_nodes() : 0) + " knots";
+  if (s.hoist->plan.valid) return "safe plan, max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
+  if (none_held(*s.hoist)) return "no anchor pair holds its net";
+  return "max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
+}
+
+const double kAlongOverloadedEdge[] = {0.5, 1.0 / 3, 2.0 / 3};
+
+}  // namespace
+
+Stage Proposal::first_stage() const {
+  switch (kind) {
+    case Kind::kLeaveOut: return Stage::kSelect;
+    case Kind::kRemakeAround: return Stage::kField;
+    case Kind::kTieIn: return Stage::kTighten;
+  }
+  return Stage::kSelect;
+}
+
+bool plans_better(const HoistResult& next, const HoistResult& before) {
+  return next.plan.valid ||
+         (next.stats.feasible_pairs > 0 &&
+          (none_held(before) || next.plan.max_stress_pa < before.plan.max_stress_pa));
+}
+
+std::vector<int> curves_through(const SelectResult& selection, const TraceResult& curves, const std::vector<int>& knots,
+                                double reach) {
+  const RopeGraph& net = selection.graph;
+  const auto passes = [&](int c, int k) {
+    return squared_distance_to_polyline(net.nodes[k], curves.curves[c].curve.polyline()) <= reach * reach;
+  };
+  const std::vector<std::vector<HalfEdgeRef>> incident = incident_halfedges(net);
+  std::vector<int> through;
+  const auto add = [&](int c) {
+    if (!contains(through, c)) through.push_back(c);
+  };
+  for (int k : knots) {
+    bool any = false;
+    for (int c : selection.selected)
+      if (passes(c, k)) add(c), any = true;
+    if (any) continue;
+    for (const HalfEdgeRef& h : incident[k])
+      for (int c : selection.selected)
+        if (passes(c, net.edges[h.edge].ends[1 - h.end])) add(c);
+  }
+  std::sort(through.begin(), through.end());
+  return through;
+}
+
+std::vector<int> loops_crossing_at(const RopeGraph& net, const std::vector<KeyLoop>& loops, const std::vector<int>& knots,
+                                   double reach) {
+  std::vector<int> crossing;
+  for (int k : knots) {
+    std::vector<int> here;
+    for (int l = 0; l < static_cast<int>(loops.size()); ++l)
+      if (squared_distance_to_polyline(net.nodes[k], loops[l].curve.polyline()) <= reach * reach) here.push_back(l);
+    if (here.size() >= 2) crossing.insert(crossing.end(), here.begin(), here.end());
+  }
+  std::sort(crossing.begin(), crossing.end());
+  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
+  return crossing;
+}
+
+NetRepair::NetRepair(const NetRepairScene& scene, const NetRepairOptions& options) : scene_(scene), options_(options) {}
+
+std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
+  if (tries_left() <= 0) return std::nullopt;
+  if (queue_.empty() && !exhausted_) {
+    // The leave-outs of a net are proposed at once; the reinforcements step by step along the
+    // overloaded edges, the next step only once the tries of the one before were not kept.
+    if (current.tightened && !current.unwritable.empty()) {
+      propose_leave_outs(current);
+      exhausted_ = true;
+    } else if (options_.reinforce && current.hoist && !current.hoist->plan.valid) {
+      propose_reinforcement(current, notes);
+      exhausted_ = reinforce_step_ >= 3;
+    } else {
+      exhausted_ = true;
+    }
+  }
+  if (queue_.empty()) return std::nullopt;
+  Proposal p = std::move(queue_.front());
+  queue_.pop_front();
+  return p;
+}
+
+// A net that does not settle: the relaxation cannot mend a knot its curves' drawing makes
+// one-sided or out of order, so the net is chosen again without the curves through the
+// unsettled knots. Exclusions add up, so no net comes back; where the same failure comes back
+// all the same, the knot is a crossing of key loops that no choice of curves moves, and the net
+// without one of those loops is another net.
+void NetRepair::propose_leave_outs(const NetState& current) {
+  const TightenStats& st = current.tightened->stats;
+  const std::string reason = current.unwritable.substr(0, current.unwritable.find(';'));
+  const std::vector<int>& knots = st.unsettled_knots;
+  if (before_ && comes_back_the_same(st, *before_)) {
+    leaving_out_loops_ = true;
+    for (int l : loops_crossing_at(current.selection->graph, current.loops.loops, knots, options_.knot_reach)) {
+      if (contains(current.excluded_loops, l)) continue;
+      Proposal p;
+      p.kind = Proposal::Kind::kLeaveOut;
+      p.answers = Stage::kTighten;
+      p.leave_out_loops = {l};
+      p.reason = reason + ", as the net chosen before it, at a crossing of key loops";
+      p.text = "choose the net again without key loop " + std::to_string(l);
+      queue_.push_back(std::move(p));
+    }
+    return;
+  }
+  leaving_out_loops_ = false;
+  before_ = st;
+  const std::vector<int> through = curves_through(*current.selection, current.curves, knots, options_.knot_reach);
+  if (through.empty()) return;
+  const auto leave_out = [&](const std::vector<int>& curves) {
+    Proposal p;
+    p.kind = Proposal::Kind::kLeaveOut;
+    p.answers = Stage::kTighten;
+    p.leave_out_curves = curves;
+    p.reason = reason + " (" + std::to_string(knots.size()) + " unsettled knots)";
+    p.text = "choose the net again without assistant curve" + std::string(curves.size() > 1 ? "s " : " ") +
+             list_text(curves);
+    queue_.push_back(std::move(p));
+  };
+  leave_out(through);
+  // Where the net chosen without them all cannot be built, without each alone (the first three).
+  if (through.size() > 1)
+    for (size_t i = 0; i < std::min<size_t>(through.size(), 3); ++i) leave_out({through[i]});
+}
+
+// Paper §5.2, loop reinforcement: closed field-aligned loops through the overloaded edges (at
+// their midpoints, else at a third or two thirds of their length, where a loop beside the
+// midpoint may tie in where the midpoint's would put a knot too close to one of the net's). Where
+// no pair holds the net (so none is overloaded: the net lacks anchors — all on one side of the
+// plumb line, or none where the slings reach), one loop where the plumb line enters the object
+// from above, which crosses the plumb line's vertical planes on both sides. Each loop set is
+// tried two ways: the paper's (the net made again around it) and tied into the net as it stands;
+// where no pair holds, the tie-in first (the net lacks anchors, not strength, and the net made
+// again is another net).
+void NetRepair::propose_reinforcement(const NetState& current, std::vector<std::string>* notes) {
+  const HoistResult& hoist = *current.hoist;
+  const RopeGraph& net = current.tightened->graph;
+  const bool unheld = none_held(hoist);
+  const auto note = [&](const std::string& text) {
+    if (notes) notes->push_back(text);
+  };
+  while (reinforce_step_ < 3) {
+    const double at = kAlongOverloadedEdge[reinforce_step_++];
+    std::vector<Vec3> through = overloaded_points(net, hoist.plan, at);
+    std::string reason = std::to_string(through.size()) + " edge(s) over the limit";
+    if (through.empty() && unheld)
+      if (const std::optional<Vec3> top = top_on_plumb_line(*scene_.surface, scene_.center_of_gravity, scene_.up)) {
+        through.push_back(*top);
+        reason = "no anchor pair holds the net";
+        note("reinforcement: no anchor pair holds the net: a loop over the top of the object");
+      }
+    if (through.empty()) {
+      note(unheld ? "reinforcement: no anchor pair holds the net and the plumb line misses the object: nothing to reinforce"
+                  : "reinforcement: no edge is over the limit: nothing to reinforce");
+      reinforce_step_ = 3;
+      return;
+    }
+    const ReinforcementLoops added = reinforcement_loops(*scene_.surface, current.field, current.loops.loops, through);
+    for (const std::string& n : added.notes) note(n);
+    if (unheld) reinforce_step_ = 3;  // the top is one point: nothing along edges to move to
+    if (added.loops.empty()) continue;
+    const std::string where = unheld ? "over the top" : at == 0.5 ? "through the overloaded edges' midpoints"
+                              : at < 0.5 ? "through the overloaded edges at a third of their length"
+                                         : "through the overloaded edges at two thirds of their length";
+    for (const bool tie : unheld ? std::array<bool, 2>{true, false} : std::array<bool, 2>{false, true}) {
+      Proposal p;
+      p.kind = tie ? Proposal::Kind::kTieIn : Proposal::Kind::kRemakeAround;
+      p.answers = Stage::kHoist;
+      p.add_loops = added.loops;
+      p.reason = reason;
+      p.text = std::to_string(added.loops.size()) + " reinforcement loop(s) " + where +
+               (tie ? ", tied into the net as it stands" : ", the net made again around them");
+      queue_.push_back(std::move(p));
+    }
+    return;
+  }
+}
+
+bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds) {
+  bool keep = false;
+  if (proposal.kind == Proposal::Kind::kLeaveOut)
+    keep = tried.selection.has_value() && tried.failure.empty();  // a net chosen again goes on being repaired
+  else
+    keep = tried.hoist && current.hoist && plans_better(*tried.hoist, *current.hoist);
+  Attempt a;
+  a.stage = stage_name(proposal.answers);
+  a.reason = proposal.reason;
+  a.proposal = proposal.text;
+  a.outcome = std::string(keep ? "kept: " : "not kept: ") + net_outcome(tried);
+  a.seconds = seconds;
+  attempts_.push_back(std::move(a));
+  if (keep) {
+    if (proposal.kind == Proposal::Kind::kLeaveOut && leaving_out_loops_) before_.reset();
+    if (proposal.kind != Proposal::Kind::kLeaveOut) before_.reset();
+    queue_.clear();
+    exhausted_ = false;
+    leaving_out_loops_ = false;
+    reinforce_step_ = 0;
+  }
+  return keep;
+}
+
+}  // namespace ropenet

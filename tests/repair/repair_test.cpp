@@ -1,0 +1,156 @@
+// The repair policy on nets built in code: what it proposes for a net that does not settle and
+// for a plan that is not safe, that a net coming back the same moves it to the key loops, that
+// the budget bounds it, and the plan comparison it keeps tries by.
+#include <gtest/gtest.h>
+
+#include "ropenet/repair/repair.h"
+
+namespace ropenet {
+namespace {
+
+SurfaceCurve line(const Vec3& a, const Vec3& b, bool closed = false) {
+  SurfaceCurve c;
+  c.points = {a, b};
+  if (closed) c.points.push_back(a);
+  c.faces.assign(c.points.size() - 1, 0);
+  c.closed = closed;
+  return c;
+}
+
+// One knot at the origin of a net of one edge; assistant curves 0 (through the knot) and 1 (far
+// from it) selected; key loops 0 and 1 through the knot, loop 2 far away. Tightened, its knot
+// did not settle.
+NetState unsettled_net() {
+  NetState s;
+  for (const Vec3& at : {Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(5, 5, 5)}) {
+    KeyLoop l;
+    l.curve = line(at + Vec3(-1, 0.001, 0), at + Vec3(1, 0.001, 0), true);
+    s.loops.loops.push_back(l);
+  }
+  for (const Vec3& at : {Vec3(0, -1, 0), Vec3(3, 3, 3)}) {
+    AssistantCurve c;
+    c.curve = line(at, at + Vec3(0, 2, 0));
+    s.curves.curves.push_back(c);
+  }
+  SelectResult sel;
+  sel.graph.nodes = {Vec3(0, 0, 0), Vec3(3, 3, 4)};
+  RopeEdge e;
+  e.ends = {0, 1};
+  e.polyline = {sel.graph.nodes[0], sel.graph.nodes[1]};
+  sel.graph.edges = {e};
+  sel.selected = {0, 1};
+  s.selection = sel;
+  TightenResult t;
+  t.graph = sel.graph;
+  t.stats.max_residual = 0.8;
+  t.stats.length_after = 2.0;
+  t.stats.unsettled_knots = {0};
+  s.tightened = t;
+  s.unwritable = "tightening stopped short of force balance; not written";
+  return s;
+}
+
+NetRepairOptions options(int budget) {
+  NetRepairOptions o;
+  o.budget = budget;
+  o.knot_reach = 0.05;
+  return o;
+}
+
+TEST(Repair, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnot) {
+  NetRepair repair(NetRepairScene{}, options(10));
+  const NetState net = unsettled_net();
+  const std::optional<Proposal> p = repair.next(net);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->kind, Proposal::Kind::kLeaveOut);
+  EXPECT_EQ(p->first_stage(), Stage::kSelect);
+  EXPECT_EQ(p->leave_out_curves, std::vector<int>{0});  // curve 1 passes far from the knot
+  EXPECT_TRUE(p->leave_out_loops.empty());
+}
+
+TEST(Repair, TheSameFailureAgainLeavesOutAKeyLoopCrossingAtTheKnot) {
+  NetRepair repair(NetRepairScene{}, options(10));
+  const NetState first = unsettled_net();
+  const Proposal p = *repair.next(first);
+  NetState again = unsettled_net();  // chosen again, it fails with the same residual and length
+  again.excluded_curves = p.leave_out_curves;
+  ASSERT_TRUE(repair.judge(first, again, p, 0.1));  // a net chosen again is repaired further
+  const std::optional<Proposal> q = repair.next(again);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_TRUE(q->leave_out_curves.empty());
+  ASSERT_EQ(q->leave_out_loops.size(), 1u);
+  EXPECT_TRUE(q->leave_out_loops[0] == 0 || q->leave_out_loops[0] == 1);  // not loop 2, far away
+  ASSERT_EQ(repair.attempts().size(), 1u);
+  EXPECT_EQ(repair.attempts()[0].stage, "tighten");
+  EXPECT_EQ(repair.attempts()[0].outcome.rfind("kept", 0), 0u);
+}
+
+TEST(Repair, ATryWhoseSelectionFailsIsNotKept) {
+  NetRepair repair(NetRepairScene{}, options(10));
+  const NetState net = unsettled_net();
+  const Proposal p = *repair.next(net);
+  NetState failed;
+  failed.failure = "the selection is infeasible";
+  EXPECT_FALSE(repair.judge(net, failed, p, 0.1));
+  EXPECT_EQ(repair.attempts().back().outcome.rfind("not kept", 0), 0u);
+  // Only one curve passes the knot: there is no other leave-out to try on this net.
+  EXPECT_FALSE(repair.next(net).has_value());
+}
+
+TEST(Repair, TheBudgetBoundsEveryTry) {
+  for (int budget : {0, 1, 2}) {
+    NetRepair repair(NetRepairScene{}, options(budget));
+    NetState net = unsettled_net();
+    int tries = 0;
+    while (std::optional<Proposal> p = repair.next(net)) {
+      NetState tried = unsettled_net();
+      tried.tightened->stats.max_residual *= 0.5 + 0.1 * tries;  // never the same failure twice
+      if (repair.judge(net, tried, *p, 0)) net = tried;
+      ++tries;
+      ASSERT_LE(tries, 100);
+    }
+    EXPECT_LE(tries, budget);
+    EXPECT_EQ(static_cast<int>(repair.attempts().size()), tries);
+  }
+}
+
+TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
+  NetRepair repair(NetRepairScene{}, options(10));
+  NetState net = unsettled_net();
+  net.unwritable.clear();
+  HoistResult h;
+  h.plan.valid = true;
+  net.hoist = h;
+  EXPECT_FALSE(repair.next(net).has_value());
+}
+
+TEST(Repair, APlanIsBetterWhenSafeOrHoldingWhereTheOtherDoesNotOrLessStressed) {
+  HoistResult none, held, less, safe;
+  none.stats.feasible_pairs = 0;
+  held.stats.feasible_pairs = 3;
+  held.plan.max_stress_pa = 2e8;
+  less.stats.feasible_pairs = 1;
+  less.plan.max_stress_pa = 1e8;
+  safe.plan.valid = true;
+  EXPECT_TRUE(plans_better(held, none));
+  EXPECT_TRUE(plans_better(less, held));
+  EXPECT_FALSE(plans_better(held, less));
+  EXPECT_FALSE(plans_better(none, held));
+  EXPECT_TRUE(plans_better(safe, less));
+}
+
+TEST(RepairDiagnosis, CurvesThroughAKnotNoCurvePassesAreThoseThroughItsNeighbours) {
+  NetState s = unsettled_net();
+  s.selection->graph.nodes[0] = Vec3(9, 9, 9);  // no curve passes knot 0 now; knot 1 is near curve 1
+  s.selection->graph.nodes[1] = Vec3(3, 3.5, 3);
+  EXPECT_EQ(curves_through(*s.selection, s.curves, {0}, 0.05), std::vector<int>{1});
+}
+
+TEST(RepairDiagnosis, LoopsCrossAtAKnotOnlyWhereTwoOrMorePassIt) {
+  const NetState s = unsettled_net();
+  EXPECT_EQ(loops_crossing_at(s.selection->graph, s.loops.loops, {0}, 0.05), (std::vector<int>{0, 1}));
+  EXPECT_TRUE(loops_crossing_at(s.selection->graph, s.loops.loops, {1}, 0.05).empty());
+}
+
+}  // namespace
+}  // namespace ropenet
