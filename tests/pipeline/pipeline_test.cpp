@@ -216,12 +216,12 @@ TEST(Pipeline, ANetThatComesBackTheSameAtACrossingOfKeyLoopsIsChosenWithoutOne) 
   const std::string woody = testing::mesh_path("woody.obj");
   LastFacts facts;
   const RunResult r = run_pipeline(load_input(woody), woody, opt, &facts);
-  EXPECT_NE(facts.notes.find("failed as the one before at a crossing of key loops"), std::string::npos) << facts.notes;
-  size_t tightenings = 0;
-  for (size_t at = facts.notes.find("rounds of knot moves"); at != std::string::npos;
-       at = facts.notes.find("rounds of knot moves", at + 1))
-    ++tightenings;
-  EXPECT_GE(tightenings, 3u) << facts.notes;  // two alike, then the net without the loop
+  // Two nets alike, then the net without the loop: both chosen again, so both tries kept.
+  int kept = 0;
+  for (const Attempt& a : r.attempts) kept += a.outcome.rfind("kept", 0) == 0;
+  EXPECT_GE(kept, 2);
+  ASSERT_TRUE(r.selection.has_value());
+  EXPECT_EQ(r.selection->reselections, kept);
   ASSERT_EQ(r.excluded_loops.size(), 1u);
   ASSERT_TRUE(r.selection.has_value());
   EXPECT_GE(r.selection->loops_left_out, 1);
