@@ -7,7 +7,7 @@
 //   node report_page_test.mjs --ropenet build/ropenet --artifacts build/test-artifacts
 //   node report_page_test.mjs --page some/report.html --artifacts DIR   (an existing page)
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -178,6 +178,15 @@ try {
     check(metrics >= 5, 'the panel lists the metrics', `${metrics} rows`);
     const verdict = await page.locator('#plan-verdict').innerText();
     check(verdict.length > 0, 'the panel gives the hoisting plan', verdict);
+    // The repair tries of ropenet.json, one line each, and the section hidden when there were none.
+    const resultJson = join(dirname(pagePath), 'ropenet.json');
+    if (existsSync(resultJson)) {
+      const attempts = JSON.parse(readFileSync(resultJson, 'utf8')).attempts ?? [];
+      const shown = await page.locator('#repair-section').isVisible();
+      const listed = await page.locator('#repair-list li').count();
+      check(shown === attempts.length > 0 && listed === attempts.length, 'the panel lists every repair try',
+        `${attempts.length} in the file, ${listed} listed, section ${shown ? 'shown' : 'hidden'}`);
+    }
     await page.screenshot({ path: join(artifacts, 'report.png') });
     console.log(`# screenshot: ${join(artifacts, 'report.png')}`);
   }
