@@ -1,7 +1,8 @@
-# ropenet — the two commands a user needs (README "Quick start"):
+# ropenet — the commands a user needs (README "Quick start"):
 #   make demo   set up, build Release, run the built-in demo object into out/demo, and take a
 #               screenshot of its report page (out/demo/report.png)
-#   make test   set up, build Release, run the whole test suite through ctest
+#   make test   set up, build Release, run the whole test suite through ctest (every tier)
+#   make check  set up, build Release, run the quick unit tier alone (ctest -L unit)
 # Set-up installs missing Debian packages with apt-get (as root; skipped quickly when present).
 
 BUILD ?= build
@@ -17,14 +18,19 @@ DEB_PACKAGES := cmake g++ make ccache pkg-config \
 # nodejs and npm are installed only when the commands are missing, not when the packages are.
 NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell command -v npm 2>/dev/null),,npm)
 
-.PHONY: demo test sanitize deps build clean
+.PHONY: demo test check sanitize deps build clean
 
 demo: build
 	./$(BUILD)/ropenet demo -o out/demo
 	node viewer/screenshot.mjs out/demo/report.html out/demo/report.png
 
+# Test tiers are ctest labels (tests/CMakeLists.txt): unit, corpus (every shared model and
+# built-in object run once, then checked end to end), browser.
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+check: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
