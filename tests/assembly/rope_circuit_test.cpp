@@ -1,6 +1,6 @@
 // The rope's circuit: on thousands of random connected 4-regular multigraphs (loops and
 // parallel edges included, random rotations) one closed walk through every edge that never
-// goes straight; on the built-in objects' nets it passes `ropenet validate`.
+// goes straight (that every written net's circuit passes `ropenet validate` is the corpus tier's).
 #include <gtest/gtest.h>
 
 #include <numeric>
@@ -88,43 +88,6 @@ TEST(RopeCircuit, RefusesBrokenGraphs) {
   RopeGraph g = testing::great_circle_result().net.value();
   g.rotation.pop_back();
   EXPECT_THROW(rope_circuit(g), std::invalid_argument);
-}
-
-TEST(RopeCircuit, BuiltInObjectsNetsPassValidate) {
-  for (const char* shape : {"sphere", "dumbbell", "table", "mug", "torus", "watering_can"}) {
-    SCOPED_TRACE(shape);
-    RunOptions opt;
-    opt.stop_after = Stage::kSelect;
-    RunResult r = run_pipeline(load_input(std::string("shape:") + shape), shape, opt);
-    const CircuitResult c = rope_circuit(*r.net, highest_knot(*r.net, r.intake.up));
-    r.net->circuit = c.steps;
-    const std::string dir = testing::scratch_dir("circuit") + "/r";
-    write_result_folder(r, dir);
-    const ValidationReport report = validate_result(load_result_folder(dir));
-    for (const auto& check : report.checks)
-      if (check.name == "circuit" || check.name == "turns")
-        EXPECT_EQ(check.status, ValidationCheck::Status::kPass) << check.name << ": " << check.detail;
-  }
-}
-
-// Where a tightened net's ropes leave a knot side by side their order is the file's, not the
-// geometry's: the turns are judged by it (the alligator has three such knots; by the geometry's
-// order its rope seemed to go straight through knot 7).
-TEST(RopeCircuit, ATightenedNetWithRopesSideBySideTurnsAtEveryKnot) {
-  const std::string input = testing::mesh_path("alligator.obj");
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.net.has_value());
-  r.net->circuit = rope_circuit(*r.net, highest_knot(*r.net, r.intake.up)).steps;
-  const std::string dir = testing::scratch_dir("circuit") + "/side_by_side";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
-  bool side_by_side = false;
-  for (const auto& check : report.checks)
-    side_by_side |= check.name == "rotation" && check.detail.find("side by side") != std::string::npos;
-  EXPECT_TRUE(side_by_side) << "the case this test is for";
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
-// Every model in ../shared/meshes and every broken input in bad/: a correct closed surface or
-// the expected clear error, never a crash. The expected outcome of each bad file is stated
-// here, with the reason.
+// Every broken input in ../shared/meshes/bad/: a correct closed surface or the expected clear
+// error, never a crash. The expected outcome of each bad file is stated here, with the reason.
+// (The good models' intake is checked on the corpus tier's runs: tests/corpus/.)
 #include <gtest/gtest.h>
 
 #include "backends/cgal/cgal_backend.h"
@@ -17,18 +17,6 @@ struct Expectation {
   const char* file;
   const char* repair;  ///< expected input.repair, or nullptr when an InputError is expected
   const char* error;   ///< substring of the error message (file:line: reason)
-};
-
-// Good public models (SOURCES.md): closed ones are kept, open ones and soups wrapped.
-const Expectation kModels[] = {
-    {"3holes.off", "none", nullptr},       {"alligator.obj", "wrapped", nullptr},
-    {"armadillo.obj", "none", nullptr},    {"bunny.off", "none", nullptr},
-    {"cow.off", "wrapped", nullptr},       {"cube.obj", "none", nullptr},
-    {"decimated-knight.off", "none", nullptr}, {"fertility.off", "none", nullptr},
-    {"hammer.obj", "none", nullptr},       {"penguin.obj", "none", nullptr},
-    {"sphere.obj", "none", nullptr},       {"spot.obj", "none", nullptr},
-    {"teapot.obj", "wrapped", nullptr},    {"torus.obj", "none", nullptr},
-    {"woody.obj", "wrapped", nullptr},
 };
 
 // Broken or awkward inputs, each with its outcome:
@@ -107,7 +95,6 @@ std::string name_of(const ::testing::TestParamInfo<Expectation>& info) {
   return n;
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, SharedMesh, ::testing::ValuesIn(kModels), name_of);
 INSTANTIATE_TEST_SUITE_P(Bad, SharedMesh, ::testing::ValuesIn(kBad), name_of);
 
 }  // namespace

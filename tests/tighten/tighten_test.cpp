@@ -1,7 +1,7 @@
 // Tightening: what holds on every net (no penetration, clearance, length never grows, edges
 // between fixed knots no longer than the exact geodesic), the analytic case of great circles
-// that must not move, and balanced nets that pass `validate`. (Balance is not reached on every
-// net yet: see docs/design-notes.md, "Tighten".)
+// that must not move, and a rope far thinner than the mesh. That every written net is balanced
+// and passes `validate` is the corpus tier's (tests/corpus/).
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -226,55 +226,6 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
 }
 
-// Every built-in object and every shared model (open ones through their envelope): the net
-// written is no longer than it started, balances as a tied net with no rope slack, enters the
-// object nowhere, and validate accepts it (issue [5/8]). What each needed is in
-// docs/design-notes.md, "Tighten": touching knots judged as one (the hammer), a rope 1/20 of the
-// triangles (the alligator, woody: the clearance floor), loops round the inside of holes left out
-// (3holes), knots bearing with their thickness (the bunny), ropes leaving into the air over
-// their neighbours (fertility), nets chosen again without the curves through knots that did not
-// settle (the cow, the teapot, the armadillo, the watering can), points left bending in mid-air
-// straightened (the penguin, the knight), a key loop left out at a crossing no curve moves (woody).
-void expect_net_balanced_and_valid(const std::string& input) {
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.tightening.has_value());
-  EXPECT_LE(r.tightening->length_after, r.tightening->length_before);
-  EXPECT_TRUE(r.tightening->converged);
-  EXPECT_TRUE(r.tightening->layout_kept);
-  EXPECT_LE(r.tightening->max_residual, TightenOptions{}.residual_tol);
-  EXPECT_GE(r.tightening->min_evenness, r.tightening->tension_ratio);
-  EXPECT_EQ(r.tightening->bent_points, 0);
-  ASSERT_TRUE(r.metrics.max_penetration_unit.has_value());
-  EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
-  const std::string dir = testing::scratch_dir("tighten") + "/net-" + input.substr(input.find_last_of("/:") + 1);
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
-}
-
-std::string test_name(const std::string& file) {
-  std::string n = file;
-  for (char& c : n)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return n;
-}
-
-class EveryNet : public ::testing::TestWithParam<const char*> {};
-TEST_P(EveryNet, IsBalancedAndPassesValidate) {
-  const std::string p = GetParam();
-  expect_net_balanced_and_valid(p.rfind("shape:", 0) == 0 ? p : testing::mesh_path(p));
-}
-INSTANTIATE_TEST_SUITE_P(Tightened, EveryNet,
-                         ::testing::Values("shape:sphere", "shape:cube", "shape:torus", "shape:capsule",
-                                           "shape:dumbbell", "shape:mug", "shape:table", "shape:watering_can",
-                                           "3holes.off", "alligator.obj", "armadillo.obj", "bunny.off", "cow.off",
-                                           "cube.obj", "decimated-knight.off", "fertility.off", "hammer.obj",
-                                           "penguin.obj", "sphere.obj", "spot.obj", "teapot.obj", "torus.obj",
-                                           "woody.obj"),
-                         [](const auto& info) { return test_name(info.param); });
-
 TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   // A 0.1 mm rope on the built-in dumbbell is 1/400 of its triangles: drawn at its radius, every
   // dragged rope's chords cut the surface between their points, no knot could move and the net
@@ -292,26 +243,6 @@ TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   EXPECT_LE(r.tightening->max_residual, 0.02);
   EXPECT_EQ(*r.metrics.max_penetration_unit, 0.0);
   const std::string dir = testing::scratch_dir("tighten") + "/thin";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
-}
-
-// The stage writes only what validate accepts, rope points in mid-air straight included. The
-// penguin's 8th net balances with its layout kept, but its last uncrossing left a rope turning
-// back by 160° over another rope in mid-air (and before the stage counted such points, it was
-// written and validate failed it). That point is now straightened before the net is measured,
-// and the net is written: straight in mid-air, and valid.
-TEST(Tighten, ThePenguinsNetIsWrittenWithItsRopesStraightInMidAir) {
-  const std::string input = testing::mesh_path("penguin.obj");
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.tightening.has_value());
-  EXPECT_EQ(r.tightening->bent_points, 0);
-  EXPECT_GE(r.tightening->straightened_points, 1);
-  EXPECT_LE(r.tightening->max_bend_off_surface, kStraightTol);
-  const std::string dir = testing::scratch_dir("tighten") + "/bent";
   write_result_folder(r, dir);
   const ValidationReport report = validate_result(load_result_folder(dir));
   EXPECT_TRUE(report.ok()) << report.text();
