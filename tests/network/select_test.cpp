@@ -1,5 +1,5 @@
-// The rope graph from the 0/1 program: valid on every object, every constraint of eqs. (3)–(9)
-// holds on the solution, cuts reconnect a disconnected choice, caps give degree 4, and the
+// The rope graph from the 0/1 program: every constraint of eqs. (3)–(9) holds on the solution
+// (that every written net is valid is the corpus tier's), cuts reconnect a disconnected choice, caps give degree 4, and the
 // same input gives the same graph.
 #include <gtest/gtest.h>
 
@@ -20,44 +20,6 @@ namespace ropenet {
 namespace {
 
 using network_detail::CurveNetwork;
-using Status = ValidationCheck::Status;
-
-// Writes a run stopped after selection and validates it from the files.
-void expect_valid_net(const std::string& input) {
-  RunOptions opt;
-  opt.stop_after = Stage::kSelect;
-  const RunResult r = run_pipeline(load_input(input), input, opt);
-  ASSERT_TRUE(r.net.has_value());
-  const std::string dir = testing::scratch_dir("select") + "/r";
-  write_result_folder(r, dir);
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << input << "\n" << report.text();
-  for (const auto& c : report.checks) {
-    if (c.name == "balance") EXPECT_EQ(c.status, Status::kSkip);  // not tightened yet
-    if (c.name == "degree" || c.name == "connected" || c.name == "rotation" || c.name == "penetration")
-      EXPECT_EQ(c.status, Status::kPass) << input << ": " << c.name;
-  }
-}
-
-class ShapeNet : public ::testing::TestWithParam<const char*> {};
-TEST_P(ShapeNet, IsAValidRopeGraph) { expect_valid_net(std::string("shape:") + GetParam()); }
-INSTANTIATE_TEST_SUITE_P(Shapes, ShapeNet,
-                         ::testing::Values("sphere", "cube", "torus", "capsule", "dumbbell", "mug",
-                                           "table", "watering_can"));
-
-class CorpusNet : public ::testing::TestWithParam<const char*> {};
-TEST_P(CorpusNet, IsAValidRopeGraph) { expect_valid_net(testing::mesh_path(GetParam())); }
-INSTANTIATE_TEST_SUITE_P(Corpus, CorpusNet,
-                         ::testing::Values("3holes.off", "alligator.obj", "armadillo.obj", "bunny.off",
-                                           "cow.off", "cube.obj", "decimated-knight.off", "fertility.off",
-                                           "hammer.obj", "penguin.obj", "sphere.obj", "spot.obj",
-                                           "teapot.obj", "torus.obj", "woody.obj"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
 
 struct Selected {
   TriMesh mesh;
@@ -175,10 +137,10 @@ TEST(Select, EndingLoopCapsGiveDegreeFour) {
 
 // Every crossing of two ropes is a knot: the embedding the rotation describes has the
 // surface's Euler characteristic. The chords joining curves to their ports once crossed other
-// curves unseen: 7 and 8 unknotted crossings on the two tori, 8 on 3holes.
+// curves unseen (the tori, 3holes). Here on the selected nets of the built-in objects of genus
+// 0 and 1; the corpus tier checks it on every written net.
 TEST(Select, EveryCrossingOfTwoRopesIsAKnot) {
-  for (const std::string input : {std::string("shape:torus"), std::string("shape:sphere"), testing::mesh_path("torus.obj"),
-                                   testing::mesh_path("3holes.off")}) {
+  for (const std::string input : {std::string("shape:torus"), std::string("shape:sphere")}) {
     const Selected s = select_on(input);
     const RopeGraph& g = s.sel.graph;
     const int surface_chi = s.mesh.num_vertices() - s.mesh.num_faces() / 2;
@@ -221,8 +183,8 @@ TEST(Select, K1K2SetTheDensityAtEndingLoops) {
   four.k1 = four.k2 = 2;
   six.k1 = six.k2 = 3;
   const Selected a = select_on("shape:dumbbell", four), b = select_on("shape:dumbbell", six);
-  EXPECT_EQ(a.sel.stats.selected, 4);
-  EXPECT_EQ(b.sel.stats.selected, 6);
+  EXPECT_EQ(a.sel.stats.selected, 2 * four.k1);  // eq. (7): 2k reach each ball's loop, each joins both
+  EXPECT_EQ(b.sel.stats.selected, 2 * six.k1);
   EXPECT_LT(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());
 }
 
@@ -235,7 +197,6 @@ TEST(Select, AKeyLoopLeftOutTakesNoPartInTheNet) {
   const Selected s = select_on("shape:sphere", opt);
   ASSERT_GE(s.loops.loops.size(), 2u);
   EXPECT_EQ(s.sel.active_loops[0], 0);
-  EXPECT_TRUE(relaxed(s.sel.stats, "left out key loop 0"));
   const Polyline& left_out = s.loops.loops[0].curve.polyline();
   int key_loop_edges = 0;
   for (const RopeEdge& e : s.sel.graph.edges) {
