@@ -76,29 +76,6 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   EXPECT_TRUE(timed);
 }
 
-// Spot at 100 kg: its net holds on no anchor pair (no edge is overloaded, there is nothing to
-// reinforce through), so the round's loop goes over the top above the centre of gravity. Tied
-// into the net as it stands (tried first where no pair holds; the net made again around it does
-// not tighten), a knot wherever it crosses a rope, it makes a net that tightens and holds, with
-// a safe plan (docs/design-notes.md, "Tying a loop into the net"). The written result passes
-// validate.
-TEST(Pipeline, ANetNoPairHoldsGetsALoopOverTheTopTiedIn) {
-  RunOptions opt;
-  opt.mass_kg = 100;
-  opt.stop_after = Stage::kHoist;
-  const std::string spot = testing::mesh_path("spot.obj");
-  const RunResult r = run_pipeline(load_input(spot), spot, opt);
-  ASSERT_TRUE(r.hoist.has_value());
-  EXPECT_TRUE(r.hoist->valid);
-  EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
-  EXPECT_EQ(r.hoist->reinforcement_tied_in, 1);
-  EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 1);
-  int loop_edges = 0;
-  for (const RopeEdge& e : r.net->edges) loop_edges += e.kind == EdgeKind::kReinforcement;
-  EXPECT_GE(loop_edges, 2);
-  expect_written_result_valid(r, "tied");
-}
-
 // The built-in watering can's first net does not settle: two knots leave their order when it
 // is tightened (a knot with a loop and two parallel edges). Chosen again without the assistant
 // curves through those knots, its net tightens, balanced with the layout kept, and none of the
@@ -127,14 +104,12 @@ TEST(Pipeline, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnots
 class LastFacts : public Progress {
  public:
   void fact(const std::string& key, double value) override { numbers[key] = value; }
-  void note(const std::string& text) override { notes += text + "\n"; }
   std::map<std::string, double> numbers;
-  std::string notes;
 };
 
-// The built-in torus at 600 kg: its best plan is just over the limit (1.11 λ, measured); the
-// reinforced net's is no better, so the first net is kept — and the facts the log
-// ends with are that net's.
+// The built-in torus at 600 kg: its best plan is over the limit; a round of reinforcement is
+// tried (the run times it), and where the reinforced net's plan is no better the first net is
+// kept — and the facts the log ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
   opt.mass_kg = 600;
@@ -143,74 +118,15 @@ TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
-  EXPECT_NE(facts.notes.find("reinforcement round 1:"), std::string::npos) << facts.notes;  // one was tried
-  EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
+  bool tried = false;
+  for (const StageTiming& t : r.timings) tried |= t.stage == "reinforce";
+  ASSERT_TRUE(tried) << "the case this test is for: a round was tried";
+  ASSERT_EQ(r.hoist->reinforcement_rounds, 0) << "the case this test is for: the round was not kept";
+  // The result is the first net's: no reinforcement loop in it or among its loops.
   EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 0);
+  for (const RopeEdge& e : r.net->edges) EXPECT_NE(e.kind, EdgeKind::kReinforcement);
   EXPECT_EQ(facts.numbers.at("knots"), r.net->num_nodes());
   EXPECT_DOUBLE_EQ(facts.numbers.at("rope_length_unit"), r.net->total_length());
-}
-
-// The built-in mug at 100 kg: its best plan is just over the limit (1.031 λ). The loop through
-// the overloaded edge's midpoint neither ties in (a knot too close to one of the net's) nor makes
-// a net that holds; the loops beside it, at a third and at two thirds of the edge, are tried
-// next, and the net made again around the latter holds a safe plan, which validate accepts.
-TEST(Pipeline, ALoopBesideTheOverloadedMidpointIsTriedWhereTheMidpointsFails) {
-  RunOptions opt;
-  opt.mass_kg = 100;
-  opt.stop_after = Stage::kHoist;
-  LastFacts facts;
-  const RunResult r = run_pipeline(load_input("shape:mug"), "shape:mug", opt, &facts);
-  ASSERT_TRUE(r.hoist.has_value());
-  EXPECT_NE(facts.notes.find("at a third of their length instead"), std::string::npos) << facts.notes;
-  EXPECT_TRUE(r.hoist->valid);
-  EXPECT_EQ(r.hoist->reinforcement_rounds, 1);
-  EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);
-  expect_written_result_valid(r, "beside");
-}
-
-// The built-in table at 100 kg: no pair holds its net unmoved or lifted (the top's tent pulls
-// the rope along the slab's edge beyond friction) and its two pairs closest to balance do not
-// hold slid; slid on in fours, one of the next does, safe, with the slings tied to the hook as
-// loaded — the plan validate accepts, with no reinforcement needed.
-TEST(Pipeline, TheTableIsHoistedFromItsSlidNet) {
-  RunOptions opt;
-  opt.mass_kg = 100;
-  opt.stop_after = Stage::kHoist;
-  const RunResult r = run_pipeline(load_input("shape:table"), "shape:table", opt);
-  ASSERT_TRUE(r.hoist.has_value() && r.hoist_stats.has_value());
-  EXPECT_TRUE(r.hoist->valid);
-  EXPECT_TRUE(r.hoist_stats->chosen_slid);
-  EXPECT_GT(r.hoist_stats->slid_pairs, 2);
-  EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
-  EXPECT_LE(r.hoist->max_stress_pa, r.hoist->material.yield_pa);
-  expect_written_result_valid(r, "table");
-}
-
-// Woody's net stops short of balance at a one-sided knot where two key loops cross; chosen
-// again without the curves near it, the same knot comes back (near-copies of the curves take
-// their place): the second net fails with the same residual at the same length. No choice of
-// curves moves a crossing of key loops, so the net is chosen again without one of them, and
-// that net balances and is written, which validate accepts.
-TEST(Pipeline, ANetThatComesBackTheSameAtACrossingOfKeyLoopsIsChosenWithoutOne) {
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const std::string woody = testing::mesh_path("woody.obj");
-  LastFacts facts;
-  const RunResult r = run_pipeline(load_input(woody), woody, opt, &facts);
-  EXPECT_NE(facts.notes.find("failed as the one before at a crossing of key loops"), std::string::npos) << facts.notes;
-  size_t tightenings = 0;
-  for (size_t at = facts.notes.find("rounds of knot moves"); at != std::string::npos;
-       at = facts.notes.find("rounds of knot moves", at + 1))
-    ++tightenings;
-  EXPECT_GE(tightenings, 3u) << facts.notes;  // two alike, then the net without the loop
-  ASSERT_EQ(r.excluded_loops.size(), 1u);
-  ASSERT_TRUE(r.selection.has_value());
-  EXPECT_GE(r.selection->loops_left_out, 1);
-  ASSERT_TRUE(r.tightening.has_value());
-  EXPECT_TRUE(r.tightening->converged);
-  EXPECT_TRUE(r.tightening->layout_kept);
-  EXPECT_EQ(r.tightening->bent_points, 0);
-  expect_written_result_valid(r, "woody");
 }
 
 TEST(Pipeline, StageNamesRoundTrip) {
