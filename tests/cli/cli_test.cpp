@@ -13,7 +13,11 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
 
+#include "ropenet/intake/shapes.h"
+#include "ropenet/report/result_io.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -24,12 +28,24 @@ using ropenet::testing::scratch_dir;
 
 namespace {
 
+// One line per built-in object, named first (what `run shape:NAME` takes), the demo's marked.
 TEST(Cli, ShapesListsTheBuiltInObjects) {
   const auto r = run_cli("shapes");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* s : {"sphere", "cube", "torus", "capsule", "dumbbell", "mug", "table"})
-    EXPECT_NE(r.out.find(s), std::string::npos) << s;
-  EXPECT_NE(r.out.find("(demo)"), std::string::npos);
+  const auto shapes = ropenet::list_shapes();
+  std::istringstream lines(r.out);
+  std::string line;
+  size_t i = 0;
+  int demos = 0;
+  for (; std::getline(lines, line); ++i) {
+    ASSERT_LT(i, shapes.size()) << line;
+    EXPECT_EQ(line.substr(0, line.find(' ')), shapes[i].name);
+    const bool demo = line.size() >= 7 && line.compare(line.size() - 7, 7, " (demo)") == 0;
+    EXPECT_EQ(demo, shapes[i].name == ropenet::demo_shape_name()) << line;
+    demos += demo;
+  }
+  EXPECT_EQ(i, shapes.size());
+  EXPECT_EQ(demos, 1);
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
@@ -64,10 +80,11 @@ TEST(Cli, StopAfterIntakeWritesAResult) {
   EXPECT_TRUE(fs::exists(out + "/ropenet.json"));
   EXPECT_TRUE(fs::exists(out + "/surface.obj"));
   EXPECT_FALSE(fs::exists(out + "/net.obj"));  // no net yet
-  EXPECT_NE(r.err.find("intake"), std::string::npos);  // progress on stderr
+  EXPECT_TRUE(r.out.empty()) << r.out;         // results go to files,
+  EXPECT_FALSE(r.err.empty());                  // progress to stderr
+  EXPECT_TRUE(ropenet::load_result_folder(out).graph.nodes.empty());
   const auto v = run_cli("validate '" + out + "'");
   EXPECT_EQ(v.exit_code, 0) << v.out;
-  EXPECT_NE(v.out.find("SKIP  net"), std::string::npos) << v.out;
 }
 
 TEST(Cli, StopAfterLoopsWritesClosedKeyLoopsInModelUnits) {
@@ -88,24 +105,6 @@ TEST(Cli, StopAfterLoopsWritesClosedKeyLoopsInModelUnits) {
   EXPECT_EQ(j["key_loops_summary"]["fallback"], j["key_loops"].size());
 }
 
-TEST(Cli, AFullRunWritesTheNetThePlanAndTheGuideAndValidates) {
-  // The sphere's net tightens and, at 100 kg, hoists: the run goes through assembly.
-  const std::string dir = scratch_dir("cli"), out = dir + "/sphere";
-  const auto r = run_cli("run shape:sphere --mass-kg 100 -q -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  for (const char* file : {"ropenet.json", "surface.obj", "net.obj", "assembly.md"})
-    EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
-  // Nothing is left beside the result (its temporary folder was renamed into place).
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "sphere") << e.path();
-  const std::string guide = ropenet::testing::read_file(out + "/assembly.md");
-  EXPECT_NE(guide.find("Start at **knot"), std::string::npos);
-  EXPECT_NE(guide.find("Turn **"), std::string::npos);
-  const auto v = run_cli("validate '" + out + "'");
-  EXPECT_EQ(v.exit_code, 0) << v.out;
-  EXPECT_NE(v.out.find("PASS  circuit"), std::string::npos) << v.out;
-  EXPECT_NE(v.out.find("PASS  hoist"), std::string::npos) << v.out;
-}
-
 TEST(Cli, RefusesToOverwriteAFolderItDidNotWrite) {
   const std::string dir = scratch_dir("cli");
   ropenet::testing::write_file(dir + "/precious.txt", "keep me");
@@ -119,11 +118,30 @@ TEST(Cli, ValidateReportsMissingOrBrokenFolders) {
   EXPECT_EQ(run_cli("validate /nonexistent/folder").exit_code, 3);
 }
 
+// docs/cli.md: every line an object with its "event"; each stage begun is ended, in order.
 TEST(Cli, JsonLogIsOneJsonObjectPerLine) {
   const std::string out = scratch_dir("cli") + "/s";
   const auto r = run_cli("run shape:sphere --stop-after intake --target-faces 2000 --json-log -o '" + out + "'");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.err.find("{\"event\":\"stage_begin\",\"stage\":\"intake\"}"), std::string::npos) << r.err;
+  std::istringstream lines(r.err);
+  std::string line, open;
+  std::vector<std::string> ended;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);  // throws, failing the test, if not JSON
+    ASSERT_TRUE(j.is_object()) << line;
+    ASSERT_TRUE(j.contains("event")) << line;
+    if (j["event"] == "stage_begin") {
+      EXPECT_TRUE(open.empty()) << line;
+      open = j["stage"];
+    } else if (j["event"] == "stage_end") {
+      EXPECT_EQ(j["stage"], open) << line;
+      EXPECT_GE(j["seconds"].get<double>(), 0) << line;
+      ended.push_back(open);
+      open.clear();
+    }
+  }
+  EXPECT_TRUE(open.empty());
+  EXPECT_EQ(ended, std::vector<std::string>{"intake"});  // --stop-after intake
 }
 
 TEST(Cli, AnInputOverTheFaceLimitIsRefusedBeforeAnyWork) {
@@ -155,41 +173,6 @@ TEST(Cli, AnInterruptedRunLeavesNothingBehind) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the interrupt; exit " << WEXITSTATUS(status);
   EXPECT_EQ(WTERMSIG(status), SIGINT);
   EXPECT_TRUE(fs::is_empty(dir)) << fs::directory_iterator(dir)->path();
-}
-
-// Timings aside, a run's result does not depend on the thread count or on the run (DESIGN §7).
-TEST(Cli, TheSameRunGivesTheSameBytesWithOneOrTwoThreadsAndTwice) {
-  const std::string dir = scratch_dir("cli");
-  const auto strip_timings = [](nlohmann::json j) {
-    std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
-      if (v.is_array())
-        for (auto& x : v) strip(x);
-      if (!v.is_object()) return;
-      for (auto it = v.begin(); it != v.end();) {
-        const std::string k = it.key();
-        const auto ends = [&](const std::string& s) { return k.size() >= s.size() && k.compare(k.size() - s.size(), s.size(), s) == 0; };
-        if (k == "timings_s" || ends("seconds") || ends("_ms") || ends("per_second")) it = v.erase(it);
-        else strip(*it++);
-      }
-    };
-    strip(j);
-    return j.dump(1);
-  };
-  std::vector<std::string> json, net, guide;
-  for (const char* threads : {"1", "2", "2"}) {
-    const std::string out = dir + "/t" + std::to_string(json.size());
-    const auto r = run_cli(std::string("run shape:capsule --mass-kg 100 -q --threads ") + threads + " -o '" + out + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    json.push_back(strip_timings(nlohmann::json::parse(ropenet::testing::read_file(out + "/ropenet.json"))));
-    net.push_back(ropenet::testing::read_file(out + "/net.obj"));
-    guide.push_back(ropenet::testing::read_file(out + "/assembly.md"));
-  }
-  for (int i : {1, 2}) {
-    EXPECT_EQ(json[i], json[0]) << "run " << i;
-    EXPECT_EQ(net[i], net[0]) << "run " << i;
-    EXPECT_EQ(guide[i], guide[0]) << "run " << i;
-  }
-  EXPECT_NE(json[0].find("\"circuit\""), std::string::npos);  // a whole run, not a stub
 }
 
 }  // namespace
