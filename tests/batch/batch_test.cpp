@@ -1,6 +1,8 @@
 // `ropenet batch`: every model gets a record and a row whatever happens to the others; a second
 // run resumes; crashes, timeouts and interruptions are recorded or undone, never half-written.
 #include <gtest/gtest.h>
+
+#include <map>
 #include <signal.h>
 #include <sys/stat.h>
 
@@ -113,9 +115,19 @@ TEST(BatchCli, RunsEveryModelSummarisesAndResumes) {
   EXPECT_FALSE(fs::exists(out + "/notenoughindices"));
   EXPECT_TRUE(fs::exists(out + "/summary.md"));
 
+  // Resumed: every model has its record, so none runs again — the records stay as they were.
+  std::map<std::string, std::pair<std::string, fs::file_time_type>> records;
+  for (const char* name : {"cube", "notenoughindices", "sphere"}) {
+    const std::string path = out + "/logs/" + name + ".record.json";
+    ASSERT_TRUE(fs::exists(path)) << path;
+    records[path] = {read_file(path), fs::last_write_time(path)};
+  }
   const auto again = run_cli("batch " + models + " -o '" + out + "' --stop-after intake --target-faces 3000");
   EXPECT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.err.find("3 models, 3 already done"), std::string::npos) << again.err;
+  for (const auto& [path, was] : records) {
+    EXPECT_EQ(read_file(path), was.first) << path;
+    EXPECT_EQ(fs::last_write_time(path), was.second) << path;
+  }
   EXPECT_EQ(read_file(out + "/summary.csv"), csv);
 }
 
