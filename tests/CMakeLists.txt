@@ -45,7 +45,8 @@ endfunction()
 
 # The tests too slow for the unit tier: whole runs, or stages on the large built-in objects
 # (the mug, the table and the watering can are 90k–110k faces in), measured at 10 s or more on
-# the shared 2-core machine (docs/benchmarks.md, "Test tiers"). Names as gtest filters.
+# the shared, loaded 2-core machine (docs/benchmarks.md, "Test tiers"); the bad-input suite stays
+# in unit whatever its wrapping costs. Names as gtest filters.
 set(_slow_intake "Intake.HeightUnitsAndMassOptions:Intake.RemeshHitsTheTargetFaceCount:Intake.UnitFrameHasLargestSideOneAndRoundTrips:Intake.LargeEnvelopeClosesTheMugHandle:Intake.VolumeAndCentroidMatchAnalyticShapes")
 set(_slow_loops "SdfSegmentation.EmbreeAndCgalRaysGiveTheSameValues:KeyLoops.PrimitivesGetCrossingFallbackLoops:KeyLoops.TableHasALoopAtEachLeg:KeyLoops.MugHasALoopAroundTheHandle:KeyLoops.SameInputSameLoopsWhateverTheThreads:Shapes/EveryShape.*/5:Shapes/EveryShape.*/6")
 set(_slow_field "CrossField.IndicesSumToTheEulerCharacteristic:CrossField.FarSmootherThanARandomField")
