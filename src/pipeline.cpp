@@ -12,8 +12,8 @@
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/materials.h"
+#include "ropenet/hoist/reinforcement_loops.h"
 #include "ropenet/intake/shapes.h"
-#include "ropenet/loops/reinforcement_loops.h"
 #include "ropenet/network/tie_in_loop.h"
 #include "ropenet/tighten/net_metrics.h"
 

@@ -23,8 +23,6 @@ int KeyLoopsResult::count(LoopSource source) const {
                                         [&](const KeyLoop& l) { return l.source == source; }));
 }
 
-namespace loops_detail {
-
 KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurve curve,
                       LoopSource source) {
   KeyLoop loop;
@@ -59,8 +57,6 @@ KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurv
   loop.curve = std::move(curve);
   return loop;
 }
-
-}  // namespace loops_detail
 
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options) {

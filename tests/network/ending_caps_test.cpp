@@ -3,7 +3,6 @@
 
 #include <algorithm>
 
-#include "loops/detail/loop_builders.h"
 #include "network/detail/ending_caps.h"
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/intake/shapes.h"
@@ -23,7 +22,7 @@ struct CubeEnd {
 
   CubeEnd(double height, const std::vector<Vec3>& at) {
     const auto sections = plane_sections(mesh, adj, Vec3::UnitZ(), height);
-    loops.push_back(loops_detail::make_key_loop(mesh, adj, sections.at(0), LoopSource::kFallback));
+    loops.push_back(make_key_loop(mesh, adj, sections.at(0), LoopSource::kFallback));
     const Polyline& line = loops[0].curve.points;
     std::vector<std::pair<size_t, Vec3>> found;  // (polyline index, node)
     for (Vec3 p : at) {

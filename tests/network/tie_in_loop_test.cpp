@@ -6,7 +6,7 @@
 
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
-#include "ropenet/loops/reinforcement_loops.h"
+#include "ropenet/hoist/reinforcement_loops.h"
 #include "ropenet/network/tie_in_loop.h"
 #include "ropenet/pipeline.h"
 

@@ -63,6 +63,10 @@ KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& opt
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options = {});
 
+/// A key loop from a closed surface curve: its length and the faces on each side (also used by
+/// the hoist stage's reinforcement loops).
+KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurve curve, LoopSource source);
+
 /// Closed cross-sections of the mesh by the plane {p : normal·p = offset}, oriented so the
 /// side normal·p > offset lies on their left.
 std::vector<SurfaceCurve> plane_sections(const TriMesh& mesh, const MeshAdjacency& adj,

@@ -26,10 +26,6 @@ void drop_bump_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<
 /// section through them, when it follows the loop closely and crosses no other loop.
 void replace_planar_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops);
 
-/// A key loop from a closed surface curve: length and the faces on each side.
-KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurve curve,
-                      LoopSource source);
-
 /// Adds fallback loops to `loops` where the rule of docs/design-notes.md asks for them;
 /// explains each addition (or failure) in `notes`.
 void add_fallback_loops(const TriMesh& mesh, const MeshAdjacency& adj, const KeyLoopsOptions& options,

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ropenet/loops/reinforcement_loops.h"
+#include "ropenet/hoist/reinforcement_loops.h"
 #include "ropenet/pipeline.h"
 
 namespace ropenet {

@@ -8,7 +8,7 @@
 // (the field's own matching across the edge). Because every step goes forward, the cheapest
 // way back to the starting state is a loop that runs once round along the field — it cannot
 // fold back, so it is never trivial — and Dijkstra's algorithm finds it exactly.
-#include "ropenet/loops/reinforcement_loops.h"
+#include "ropenet/hoist/reinforcement_loops.h"
 
 #include <algorithm>
 #include <array>
@@ -17,7 +17,6 @@
 #include <optional>
 #include <set>
 
-#include "loops/detail/loop_builders.h"
 
 namespace ropenet {
 namespace {
@@ -247,7 +246,7 @@ ReinforcementLoops reinforcement_loops(const TriMesh& mesh, const CrossField& fi
       if (cost < best_cost) best_cost = cost, best = curve;
     }
     // The two lines' loops meet at the point: of the two, the better aligned (least c_α).
-    if (best) candidates.push_back(loops_detail::make_key_loop(mesh, adj, *best, LoopSource::kReinforcement));
+    if (best) candidates.push_back(make_key_loop(mesh, adj, *best, LoopSource::kReinforcement));
     if (!why.empty()) result.notes.push_back("reinforcement, point " + std::to_string(i) + ": " + why.substr(0, why.size() - 2));
   }
   // Of loops that cross (or repeat) each other, the shorter (paper §5.2).
