@@ -12,7 +12,7 @@
 #include "ropenet/pipeline.h"
 #include "ropenet/tighten/tighten.h"
 #include "hoist/detail/net_statics.h"
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace {
 

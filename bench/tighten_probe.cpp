@@ -6,9 +6,9 @@
 #include <cstdlib>
 
 #include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/shortest_rope.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/pipeline.h"
-#include "tighten/shortest_rope.h"
 
 using namespace ropenet;
 

@@ -18,7 +18,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet::detail {
 namespace {

@@ -15,8 +15,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "loops/detail/face_regions.h"
 #include "loops/detail/loop_builders.h"
+#include "ropenet/core/face_regions.h"
 
 namespace ropenet::loops_detail {
 namespace {

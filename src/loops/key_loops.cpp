@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "loops/detail/face_regions.h"
 #include "loops/detail/loop_builders.h"
+#include "ropenet/core/face_regions.h"
 
 namespace ropenet {
 
@@ -152,7 +152,7 @@ std::vector<SurfaceCurve> plane_sections(const TriMesh& mesh, const MeshAdjacenc
 
 int pieces_after_cutting(const TriMesh& mesh, const std::vector<const SurfaceCurve*>& curves) {
   const MeshAdjacency adj(mesh);
-  return loops_detail::face_regions(mesh, adj, loops_detail::cut_edges(mesh, curves)).count;
+  return face_regions(mesh, adj, cut_edges(mesh, curves)).count;
 }
 
 }  // namespace ropenet

@@ -4,8 +4,8 @@
 #include <map>
 #include <unordered_map>
 
-#include "loops/detail/face_regions.h"
 #include "loops/detail/loop_builders.h"
+#include "ropenet/core/face_regions.h"
 #include "ropenet/core/union_find.h"
 
 namespace ropenet::loops_detail {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <optional>
 
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet {
 namespace {

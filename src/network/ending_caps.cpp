@@ -4,16 +4,12 @@
 #include <cmath>
 #include <queue>
 
-#include "loops/detail/face_regions.h"
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/errors.h"
+#include "ropenet/core/face_regions.h"
 
 namespace ropenet::network_detail {
 namespace {
-
-using loops_detail::cut_edges;
-using loops_detail::edge_key;
-using loops_detail::face_regions;
 
 // Vertices strictly inside the ending side: all their faces in the region, no cut edge at them.
 struct SideGraph {

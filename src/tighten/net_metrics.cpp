@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "ropenet/core/knot_geometry.h"
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet {
 namespace {

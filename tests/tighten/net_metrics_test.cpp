@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "ropenet/core/frame.h"
+#include "ropenet/core/shortest_rope.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/tighten/net_metrics.h"
-#include "tighten/shortest_rope.h"
 
 namespace ropenet {
 namespace {

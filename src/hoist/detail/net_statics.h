@@ -15,7 +15,7 @@
 #include "ropenet/hoist/cable_statics.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/hoist/plan.h"
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet::detail {
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "ropenet/core/rope_graph.h"
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 namespace ropenet {
 

@@ -1,5 +1,5 @@
 // Parts of the surface once it is cut along closed curves, and their shape: area, genus,
-// number of borders, principal axes. Private to the loops stage.
+// number of borders, principal axes. Used by the key loops and the network's ending caps.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,7 +9,7 @@
 #include "ropenet/core/mesh.h"
 #include "ropenet/core/surface_curve.h"
 
-namespace ropenet::loops_detail {
+namespace ropenet {
 
 /// Key of the undirected mesh edge (a, b).
 inline long long edge_key(int a, int b, int num_vertices) {
@@ -53,4 +53,4 @@ RegionShape region_shape(const TriMesh& mesh, const MeshAdjacency& adj,
 void principal_axes(const TriMesh& mesh, const std::vector<int>& faces, Vec3& centroid,
                     Eigen::Matrix3d& axes);
 
-}  // namespace ropenet::loops_detail
+}  // namespace ropenet

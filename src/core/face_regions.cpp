@@ -1,4 +1,5 @@
-#include "loops/detail/face_regions.h"
+// Cutting a surface along closed curves: the pieces and their shape.
+#include "ropenet/core/face_regions.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -6,7 +7,7 @@
 
 #include "ropenet/core/union_find.h"
 
-namespace ropenet::loops_detail {
+namespace ropenet {
 namespace {
 
 // Where a curve point sits in face f: at corner k (0..2), on edge k (3..5: edge k−3 from
@@ -181,4 +182,4 @@ RegionShape region_shape(const TriMesh& mesh, const MeshAdjacency& adj,
   return shape;
 }
 
-}  // namespace ropenet::loops_detail
+}  // namespace ropenet

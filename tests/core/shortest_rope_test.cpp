@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "ropenet/core/frame.h"
+#include "ropenet/core/shortest_rope.h"
 #include "ropenet/intake/shapes.h"
-#include "tighten/shortest_rope.h"
 
 namespace ropenet {
 namespace {

@@ -1,5 +1,5 @@
 // Shortest rope between fixed ends: projected Newton steps on the Dirichlet energy.
-#include "tighten/shortest_rope.h"
+#include "ropenet/core/shortest_rope.h"
 
 #include <algorithm>
 #include <cmath>
