@@ -88,13 +88,20 @@ target_include_directories(ropenet_milp PRIVATE src ${GLPK_INCLUDE_DIR})
 target_link_libraries(ropenet_milp PRIVATE ${GLPK_LIBRARY})
 target_compile_options(ropenet_milp PRIVATE ${ROPENET_WARNINGS})
 
+# --- the QP solver of the cable statics: our own, Eigen only (only src/backends/qp includes it) ---
+file(GLOB ROPENET_QP_SOURCES CONFIGURE_DEPENDS src/backends/qp/*.cpp)
+add_library(ropenet_qp STATIC ${ROPENET_QP_SOURCES})
+target_include_directories(ropenet_qp PRIVATE src)
+target_link_libraries(ropenet_qp PRIVATE Eigen3::Eigen)
+target_compile_options(ropenet_qp PRIVATE ${ROPENET_WARNINGS})
+
 # --- stages, report, pipeline --------------------------------------------------------------
 file(GLOB ROPENET_LIB_SOURCES CONFIGURE_DEPENDS
   src/intake/*.cpp src/loops/*.cpp src/field/*.cpp src/trace/*.cpp src/network/*.cpp src/tighten/*.cpp src/hoist/*.cpp src/assembly/*.cpp src/report/*.cpp src/batch/*.cpp
-  src/backends/*.cpp src/backends/qp/*.cpp src/pipeline.cpp)
+  src/backends/*.cpp src/pipeline.cpp)
 add_library(ropenet_lib STATIC ${ROPENET_LIB_SOURCES})
 target_include_directories(ropenet_lib PRIVATE src)
-target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree ropenet_milp nlohmann_json::nlohmann_json)
+target_link_libraries(ropenet_lib PUBLIC ropenet_core PRIVATE ropenet_cgal ropenet_embree ropenet_milp ropenet_qp nlohmann_json::nlohmann_json)
 target_compile_options(ropenet_lib PRIVATE ${ROPENET_WARNINGS})
 target_compile_definitions(ropenet_lib PRIVATE ROPENET_VERSION="${PROJECT_VERSION}")
 

@@ -1,4 +1,4 @@
-// Our interior-point QP (ropenet/hoist/qp.h) against ALGLIB's QP solvers on cable-statics-like
+// Our interior-point QP (src/backends/qp/qp.h) against ALGLIB's QP solvers on cable-statics-like
 // problems (DESIGN §3 "Hoist plan"): time per solve, iterations, agreement of the objectives, and
 // whether infeasible problems (a net that would slip) are recognised — judged against GLPK's
 // simplex on the least-residual LP (the project's MILP backend).
@@ -32,7 +32,7 @@
 
 #include "backends/milp/milp.h"
 #include "ropenet/core/rng.h"
-#include "ropenet/hoist/qp.h"
+#include "backends/qp/qp.h"
 
 #ifdef ROPENET_HAVE_ALGLIB
 #include <optimization.h>

@@ -14,6 +14,8 @@
 #include <array>
 #include <cmath>
 
+#include "backends/qp/qp.h"
+
 namespace ropenet {
 
 std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& along) {
@@ -120,7 +122,12 @@ SparseQp without_empty_rows(const SparseQp& qp) {
 
 }  // namespace
 
-CableSolution solve_cable_statics(const CableNetwork& net, const QpOptions& options) {
+// The statics' options are the QP's that a caller sets: same defaults.
+static_assert(CableStaticsOptions{}.tolerance == QpOptions{}.tolerance &&
+              CableStaticsOptions{}.expect_infeasible == QpOptions{}.expect_infeasible &&
+              CableStaticsOptions{}.first_penalty == QpOptions{}.first_penalty);
+
+CableSolution solve_cable_statics(const CableNetwork& net, const CableStaticsOptions& options) {
   int rows = 0;
   const std::vector<int> row = node_rows(net, rows);
   const int members = static_cast<int>(net.members.size());
@@ -166,9 +173,12 @@ CableSolution solve_cable_statics(const CableNetwork& net, const QpOptions& opti
   qp.A.resize(rows, columns);
   qp.A.setFromTriplets(entries.begin(), entries.end());
 
-  const QpResult r = solve_qp(without_empty_rows(qp), options);
+  QpOptions qp_options;
+  qp_options.tolerance = options.tolerance;
+  qp_options.expect_infeasible = options.expect_infeasible;
+  qp_options.first_penalty = options.first_penalty;
+  const QpResult r = solve_qp(without_empty_rows(qp), qp_options);
   CableSolution s;
-  s.status = r.status;
   s.iterations = r.iterations;
   s.penalty = r.penalty;
   s.tension.assign(members, 0.0);
@@ -224,7 +234,7 @@ Chains chain_members(const CableNetwork& net) {
 
 }  // namespace
 
-CableSolution solve_cable_statics_of_form(const CableNetwork& net, const QpOptions& options) {
+CableSolution solve_cable_statics_of_form(const CableNetwork& net, const CableStaticsOptions& options) {
   Chains c = chain_members(net);
   // The merged network: the nodes that are not passed through, one member per chain, running
   // from the chain's end at one kept node to its end at the other.

@@ -89,7 +89,7 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
   const auto first_start = std::chrono::steady_clock::now();
   out[0] = model.solve(*pairs[0], lift, up, weight, {net});
   ms[0] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_start).count();
-  const double penalty = std::clamp(out[0].qp_penalty, QpOptions{}.first_penalty, kLargestFirstPenalty);
+  const double penalty = std::clamp(out[0].qp_penalty, CableStaticsOptions{}.first_penalty, kLargestFirstPenalty);
   auto work = [&](int t) {
     bool slipped = !out[0].feasible;
     for (size_t i = t + 1; i < pairs.size(); i += n) {

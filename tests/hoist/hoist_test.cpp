@@ -13,7 +13,7 @@
 #include "ropenet/hoist/candidates.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/hoist/plan.h"
-#include "ropenet/hoist/qp.h"
+#include "backends/qp/qp.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"

@@ -1,4 +1,4 @@
-// The convex QP of the cable statics (ropenet/hoist/qp.h): analytic cases, closed forms, cable
+// The convex QP of the cable statics (src/backends/qp/qp.h): analytic cases, closed forms, cable
 // statics with known tensions, infeasible and unbounded problems, random problems checked by
 // their optimality conditions, by brute force and (feasibility) by GLPK's simplex.
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 
 #include "backends/milp/milp.h"
 #include "ropenet/core/rng.h"
-#include "ropenet/hoist/qp.h"
+#include "backends/qp/qp.h"
 
 namespace ropenet {
 namespace {

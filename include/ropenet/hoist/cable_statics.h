@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "ropenet/core/mesh.h"
-#include "ropenet/hoist/qp.h"
 
 namespace ropenet {
 
@@ -36,9 +35,18 @@ struct CableNetwork {
   std::vector<CableMember> members;
 };
 
+/// How the statics' QP is solved: the settings a caller chooses of the QP solver's
+/// (src/backends/qp/qp.h, which stays private to the backends); the rest keep their defaults.
+struct CableStaticsOptions {
+  double tolerance = 1e-9;  ///< relative accuracy of the optimum (forces in units of the largest load)
+  /// Hints that change only how soon the answer comes: no balance is expected (the previous,
+  /// similar network had none), and the elastic penalty of the QP's first run.
+  bool expect_infeasible = false;
+  double first_penalty = 1e4;
+};
+
 struct CableSolution {
   bool feasible = false;          ///< a balance with t ≥ 0 and contact in the cones exists
-  QpStatus status = QpStatus::kInfeasible;
   std::vector<double> tension;    ///< per member
   double max_residual = 0;        ///< worst node imbalance |Σ forces|, in load units
   int worst_node = -1;            ///< where it is
@@ -57,15 +65,14 @@ std::vector<Vec3> friction_pyramid(const Vec3& normal, double mu, const Vec3& al
 /// opposite sides).
 std::vector<Vec3> extreme_rays(const std::vector<Vec3>& rays);
 
-/// Solves the statics. `qp.tolerance` is relative to the largest load; its hints
-/// (expect_infeasible, first_penalty) only change how soon the answer comes.
-CableSolution solve_cable_statics(const CableNetwork& network, const QpOptions& qp = {});
+/// Solves the statics.
+CableSolution solve_cable_statics(const CableNetwork& network, const CableStaticsOptions& options = {});
 
 /// The same on a network whose geometry was found rather than built (a form-found net): there a
 /// node in the air that a rope only passes through (two members, no load, no contact) is
 /// straight only to the form-finding's tolerance, and taken as it is, the few millionths of a
 /// radian its rope bends by would have to balance with no tension at all. Such a node's two
 /// members are solved as one rope; the solution gives each member its rope's tension.
-CableSolution solve_cable_statics_of_form(const CableNetwork& network, const QpOptions& qp = {});
+CableSolution solve_cable_statics_of_form(const CableNetwork& network, const CableStaticsOptions& options = {});
 
 }  // namespace ropenet

@@ -1,5 +1,5 @@
 // Sparse primal–dual interior-point solver for  min ½ Σ qᵢxᵢ² + c·x  s.t.  A x = b,  x ≥ 0
-// (ropenet/hoist/qp.h), Eigen only. Written for this project from the references below.
+// (src/backends/qp/qp.h), Eigen only. Written for this project from the references below.
 //
 // Method. Mehrotra's predictor–corrector (S. Mehrotra, "On the implementation of a primal-dual
 // interior point method", SIAM J. Optim. 2(4), 1992), in the form of Nocedal & Wright,
@@ -52,7 +52,7 @@
 
 #include <Eigen/SparseCholesky>
 
-#include "ropenet/hoist/qp.h"
+#include "backends/qp/qp.h"
 
 namespace ropenet {
 namespace {

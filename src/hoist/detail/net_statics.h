@@ -31,7 +31,7 @@ struct SolveAs {
   FormFind net = FormFind::kNever;
   bool expect_slip = false;
   std::array<double, 2> shorter{0, 0};  // unit frame
-  double first_penalty = QpOptions{}.first_penalty;  // of the unmoved net's QP (a hint)
+  double first_penalty = CableStaticsOptions{}.first_penalty;  // of the unmoved net's QP (a hint)
 };
 
 // What the statics of every pair share: the knots' ropes and contacts, read once.
@@ -104,7 +104,7 @@ class NetStatics {
 
     for (int i = 0; i < 2; ++i) out.sling_length[i] = (lift - pair.anchors[i].position).norm();
     if (as.net == FormFind::kNever) {
-      QpOptions qp;
+      CableStaticsOptions qp;
       qp.expect_infeasible = as.expect_slip;
       qp.first_penalty = as.first_penalty;
       const CableSolution s = solve_cable_statics(cn, qp);

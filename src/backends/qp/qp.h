@@ -2,7 +2,8 @@
 // of the hoist stage (DESIGN §3 "Hoist plan"): rope tensions cost ½ (L/EA) t² (the complementary
 // energy), contact and friction generators cost nothing, each knot, anchor and the hook balances
 // its forces (3 rows each). Our own sparse primal–dual interior-point solver, Eigen only
-// (src/backends/qp/interior_point.cpp); about 1 ms for 400 variables and 150 rows.
+// (interior_point.cpp); about 1 ms for 400 variables and 150 rows. Private to the backends, as
+// milp/milp.h is: the hoist stage reaches it through cable_statics.h.
 #pragma once
 
 #include <Eigen/Core>
