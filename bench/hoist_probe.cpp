@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "hoist/detail/net_statics.h"
 #include "ropenet/hoist/candidates.h"
+#include "ropenet/hoist/net_statics.h"
 #include "ropenet/hoist/plan.h"
 #include "ropenet/pipeline.h"
 
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   ho.meters_per_unit = r.intake.meters_per_unit / r.intake.frame.scale;
   const int repeat = argc > 2 ? std::atoi(argv[2]) : 1;
   if (repeat == 0) {
-    const detail::NetStatics model(r.intake.surface, *r.net, ho);
+    const NetStatics model(r.intake.surface, *r.net, ho);
     const Vec3 up = r.intake.up.normalized(), cog = r.intake.center_of_gravity;
     double top = -1e300;
     for (int v = 0; v < r.intake.surface.num_vertices(); ++v) top = std::max(top, r.intake.surface.vertex(v).dot(up));
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     if (argc > 5 && std::string(argv[5]) == "slides") {  // the closest 40 unheld slid, one line each
       for (size_t k = 0; k < std::min<size_t>(order.size(), 40); ++k) {
         const AnchorPair& pair = set.pairs[order[k].second];
-        const PairStatics s = model.solve(pair, lift, up, weight, {detail::FormFind::kSlide});
+        const PairStatics s = model.solve(pair, lift, up, weight, {FormFind::kSlide});
         std::printf("%2zu pair %4zu edges %3d,%3d unmoved %.3e W: slid %s (floor %.3e W)\n", k, order[k].second,
                     edges_of(pair).first, edges_of(pair).second, order[k].first, s.feasible ? "HOLDS" : "slips",
                     s.slide_stalled_at / weight);
@@ -117,8 +117,8 @@ int main(int argc, char** argv) {
       const AnchorPair& pair = set.pairs[order[k].second];
       std::printf("pair %zu: edges %d, %d\n", order[k].second, pair.anchors[0].edge, pair.anchors[1].edge);
       show("unmoved", model.solve(pair, lift, up, weight));
-      show("lifted", model.solve(pair, lift, up, weight, {detail::FormFind::kLifted}));
-      show("slid", model.solve(pair, lift, up, weight, {detail::FormFind::kSlide}));
+      show("lifted", model.solve(pair, lift, up, weight, {FormFind::kLifted}));
+      show("slid", model.solve(pair, lift, up, weight, {FormFind::kSlide}));
     }
     return 0;
   }

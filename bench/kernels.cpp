@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ropenet/core/shortest_rope.h"
 #include "ropenet/hoist/candidates.h"
+#include "ropenet/hoist/net_statics.h"
 #include "ropenet/hoist/plan.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/tighten/tighten.h"
-#include "hoist/detail/net_statics.h"
-#include "ropenet/core/shortest_rope.h"
 
 namespace {
 
@@ -117,7 +117,7 @@ void BM_PairStatics(benchmark::State& state) {
     return;
   }
   const double weight = 100 * 9.81;
-  const detail::NetStatics model(in.run.intake.surface, in.tight, in.hoist);
+  const NetStatics model(in.run.intake.surface, in.tight, in.hoist);
   bool feasible = false;
   for (auto _ : state) {
     const PairStatics s = model.solve(in.pair, in.lift, in.run.intake.up, weight);

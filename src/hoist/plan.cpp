@@ -8,14 +8,10 @@
 #include <optional>
 #include <thread>
 
-#include "hoist/detail/net_statics.h"
 #include "ropenet/core/errors.h"
 
 namespace ropenet {
 namespace {
-
-using detail::NetStatics;
-using detail::FormFind;
 
 constexpr double kLargestFirstPenalty = 1e7;  // a first QP that needed more is not followed
 

@@ -1,43 +1,27 @@
-// The cable statics of a tightened net lifted at one anchor pair (paper §5.2, DESIGN §3 "Hoist
-// plan"): the net read once — rope points with their contact, knots' contact — and, per pair,
-// the anchors' V, the touchdowns, the members and the QP. Private to the hoist stage.
-#pragma once
+// NetStatics (ropenet/hoist/net_statics.h): the cable statics of a tightened net lifted at one
+// anchor pair — the anchors' V, the touchdowns, the members and the QP, on the unmoved net or
+// on a form found for the load (form_finding.cpp).
+#include "ropenet/hoist/net_statics.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <optional>
-#include <vector>
 
 #include "hoist/detail/form_finding.h"
 #include "ropenet/core/knot_geometry.h"
-#include "ropenet/core/signed_distance.h"
-#include "ropenet/hoist/cable_statics.h"
-#include "ropenet/hoist/materials.h"
-#include "ropenet/hoist/plan.h"
 #include "ropenet/core/shortest_rope.h"
 
-namespace ropenet::detail {
+namespace ropenet {
 
-// Which net a pair's statics is solved on: the unmoved (tightened) one, its loaded shape with
-// the slings' tents lifted off the object, or the shape the whole net slides into on a
-// frictionless object. The caller chooses between them (src/hoist/plan.cpp).
-enum class FormFind { kNever, kLifted, kSlide };
+using detail::find_lifted_form;
+using detail::FormFindingOptions;
+using detail::FormFindingStats;
 
-// How one pair's statics is solved: on which net, whether the unmoved net is expected to slip
-// (a hint for the QP's order of runs; the result is the same), and on a found form how much
-// shorter than lift point to anchor each sling is cut (to level the hanging object).
-struct SolveAs {
-  FormFind net = FormFind::kNever;
-  bool expect_slip = false;
-  std::array<double, 2> shorter{0, 0};  // unit frame
-  double first_penalty = CableStaticsOptions{}.first_penalty;  // of the unmoved net's QP (a hint)
-};
-
-// What the statics of every pair share: the knots' ropes and contacts, read once.
-class NetStatics {
+// NetStatics' state: the net's rope points with their contact and the knots' contact, read
+// once; solve() builds each pair's cable network on them.
+class NetStatics::Model {
  public:
-  NetStatics(const TriMesh& surface, const RopeGraph& net, const HoistOptions& opt)
+  Model(const TriMesh& surface, const RopeGraph& net, const HoistOptions& opt)
       : dist_(surface), net_(net), opt_(opt) {
     contact_ = opt.rope_radius + 1e-3;
     for (int e = 0; e < net.num_edges(); ++e) {
@@ -57,19 +41,6 @@ class NetStatics {
 
   const SurfaceDistance& distance() const { return dist_; }
   double edge_length(int e) const { return length_[e]; }
-
-  // The slings' tensions: S₁ s₁ + S₂ s₂ = W up (the hook's balance), least squares in the
-  // pair's vertical plane; false if one would have to push.
-  static bool sling_tensions(const std::array<Vec3, 2>& sling, const Vec3& up, double weight,
-                             std::array<double, 2>& tension, double& residual) {
-    Eigen::Matrix<double, 3, 2> m;
-    m.col(0) = sling[0];
-    m.col(1) = sling[1];
-    const Eigen::Vector2d s = m.colPivHouseholderQr().solve(weight * up);
-    tension = {s[0], s[1]};
-    residual = (m * s - weight * up).norm();
-    return s[0] > 0 && s[1] > 0;
-  }
 
   PairStatics solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight, const SolveAs& as = {}) const {
     PairStatics out;
@@ -136,6 +107,19 @@ class NetStatics {
   }
 
  private:
+  // The slings' tensions: S₁ s₁ + S₂ s₂ = W up (the hook's balance), least squares in the
+  // pair's vertical plane; false if one would have to push.
+  static bool sling_tensions(const std::array<Vec3, 2>& sling, const Vec3& up, double weight,
+                             std::array<double, 2>& tension, double& residual) {
+    Eigen::Matrix<double, 3, 2> m;
+    m.col(0) = sling[0];
+    m.col(1) = sling[1];
+    const Eigen::Vector2d s = m.colPivHouseholderQr().solve(weight * up);
+    tension = {s[0], s[1]};
+    residual = (m * s - weight * up).norm();
+    return s[0] > 0 && s[1] > 0;
+  }
+
   // The pair's figures from a statics: balance, and per edge the tensions at its ends and the
   // largest along it.
   static void fill_tensions(const CableSolution& s, const std::vector<std::vector<int>>& pieces, PairStatics& out) {
@@ -578,4 +562,18 @@ class NetStatics {
   double axial_stiffness_ = 1;  // EA, newtons
 };
 
-}  // namespace ropenet::detail
+NetStatics::NetStatics(const TriMesh& surface, const RopeGraph& net, const HoistOptions& options)
+    : model_(std::make_unique<const Model>(surface, net, options)) {}
+
+NetStatics::~NetStatics() = default;
+
+const SurfaceDistance& NetStatics::distance() const { return model_->distance(); }
+
+double NetStatics::edge_length(int e) const { return model_->edge_length(e); }
+
+PairStatics NetStatics::solve(const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
+                              const SolveAs& as) const {
+  return model_->solve(pair, lift, up, weight, as);
+}
+
+}  // namespace ropenet
