@@ -57,10 +57,7 @@ inline bool plan_has_anchors(const HoistPlan& plan) { return plan.anchors[0].edg
 
 /// The object's tilt when it hangs from a hook at `hook` (radians): the angle at the centre of
 /// gravity between the vertical and the hook.
-inline double hanging_tilt(const Vec3& hook, const Vec3& center_of_gravity, const Vec3& up) {
-  const Vec3 u = up.normalized(), d = hook - center_of_gravity;
-  return std::atan2((d - d.dot(u) * u).norm(), d.dot(u));
-}
+double hanging_tilt(const Vec3& hook, const Vec3& center_of_gravity, const Vec3& up);
 
 /// Standard gravity, m/s².
 constexpr double kGravity = 9.80665;
