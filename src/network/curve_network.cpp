@@ -9,6 +9,7 @@
 
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/knot_geometry.h"
+#include "ropenet/network/clustering.h"
 
 namespace ropenet::network_detail {
 namespace {
@@ -465,6 +466,33 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
     add_crossing(x.a, x.b, at_a, at_b, ca.polyline[x.sa] + x.s * da, da, db);
   }
   return net;
+}
+
+std::vector<std::vector<int>> similar_curve_groups(const CurveNetwork& net, int max_clusters, std::uint64_t seed) {
+  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> by_side;  // → (candidate, reversed)
+  for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) {
+    const Candidate& cd = net.candidates[c];
+    by_side[{cd.start_loop, cd.start_side}].push_back({c, false});
+    if (!(cd.end_loop == cd.start_loop && cd.end_side == cd.start_side))
+      by_side[{cd.end_loop, cd.end_side}].push_back({c, true});
+  }
+  std::vector<std::vector<int>> groups;
+  for (const auto& [key, members] : by_side) {
+    if (members.size() < 2) continue;
+    std::vector<Polyline> shapes;
+    for (const auto& [c, rev] : members)
+      shapes.push_back(rev ? reversed(net.candidates[c].polyline) : net.candidates[c].polyline);
+    const std::uint64_t side_seed = seed * 1000003ull + key.first * 2 + (key.second > 0);
+    const std::vector<int> label = cluster_curves(shapes, max_clusters, side_seed);
+    std::map<int, std::vector<int>> clusters;
+    for (size_t i = 0; i < members.size(); ++i) clusters[label[i]].push_back(members[i].first);
+    for (auto& [l, group] : clusters) {
+      std::sort(group.begin(), group.end());
+      group.erase(std::unique(group.begin(), group.end()), group.end());
+      if (group.size() >= 2) groups.push_back(group);
+    }
+  }
+  return groups;
 }
 
 }  // namespace ropenet::network_detail

@@ -16,7 +16,6 @@
 #include "ropenet/core/errors.h"
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/union_find.h"
-#include "ropenet/network/clustering.h"
 
 namespace ropenet {
 namespace {
@@ -43,38 +42,6 @@ std::vector<End> candidate_ends(const CurveNetwork& net) {
   }
   return ends;
 }
-
-}  // namespace
-
-std::vector<std::vector<int>> network_detail::similar_curve_groups(const CurveNetwork& net,
-                                                                   const SelectOptions& opt) {
-  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> by_side;  // → (candidate, reversed)
-  for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) {
-    const Candidate& cd = net.candidates[c];
-    by_side[{cd.start_loop, cd.start_side}].push_back({c, false});
-    if (!(cd.end_loop == cd.start_loop && cd.end_side == cd.start_side))
-      by_side[{cd.end_loop, cd.end_side}].push_back({c, true});
-  }
-  std::vector<std::vector<int>> groups;
-  for (const auto& [key, members] : by_side) {
-    if (members.size() < 2) continue;
-    std::vector<Polyline> shapes;
-    for (const auto& [c, rev] : members)
-      shapes.push_back(rev ? reversed(net.candidates[c].polyline) : net.candidates[c].polyline);
-    const std::uint64_t seed = opt.seed * 1000003ull + key.first * 2 + (key.second > 0);
-    const std::vector<int> label = cluster_curves(shapes, opt.max_clusters, seed);
-    std::map<int, std::vector<int>> clusters;
-    for (size_t i = 0; i < members.size(); ++i) clusters[label[i]].push_back(members[i].first);
-    for (auto& [l, group] : clusters) {
-      std::sort(group.begin(), group.end());
-      group.erase(std::unique(group.begin(), group.end()), group.end());
-      if (group.size() >= 2) groups.push_back(group);
-    }
-  }
-  return groups;
-}
-
-namespace {
 
 // The program of eqs. (2)–(9) plus connectivity cuts.
 struct Model {
@@ -579,7 +546,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
     }
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<std::vector<int>> clusters =
-        opt.cluster ? similar_curve_groups(net, opt) : std::vector<std::vector<int>>{};
+        opt.cluster ? similar_curve_groups(net, opt.max_clusters, opt.seed) : std::vector<std::vector<int>>{};
     st.cluster_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.clusters = static_cast<int>(clusters.size());
     SelectionFailure failure;

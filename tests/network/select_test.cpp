@@ -125,7 +125,7 @@ void expect_constraints_hold(const Selected& s, const SelectOptions& opt) {
       if (chosen[x.curve[0]] && chosen[x.curve[1]]) EXPECT_GE(x.angle, opt.min_angle - 1e-12) << "eq. (8)";
   // (9): at most one chosen curve per cluster of similar curves.
   if (!relaxed(s.sel.stats, "clustering"))
-    for (const auto& group : network_detail::similar_curve_groups(net, opt)) {
+    for (const auto& group : network_detail::similar_curve_groups(net, opt.max_clusters, opt.seed)) {
       int n = 0;
       for (int c : group) n += chosen[c];
       EXPECT_LE(n, 1) << "eq. (9)";

@@ -4,10 +4,10 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "ropenet/loops/key_loops.h"
-#include "ropenet/network/select_curves.h"
 #include "ropenet/trace/assistant_curves.h"
 
 namespace ropenet::network_detail {
@@ -66,7 +66,8 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
                                  const std::vector<char>& active);
 
 /// Clusters of similar curves (eq. 9): per loop side, the candidates touching it at either
-/// end, oriented away from it, clustered by shape; groups of two or more.
-std::vector<std::vector<int>> similar_curve_groups(const CurveNetwork& net, const SelectOptions& opt);
+/// end, oriented away from it, clustered by shape into at most `max_clusters` (k-means seeded
+/// from `seed`, SelectOptions' two fields); groups of two or more.
+std::vector<std::vector<int>> similar_curve_groups(const CurveNetwork& net, int max_clusters, std::uint64_t seed);
 
 }  // namespace ropenet::network_detail
