@@ -488,9 +488,19 @@ void read_net(const json& j, LoadedResult& out) {
   }
   if (j.contains("circuit")) {
     out.has_circuit = true;
-    for (const json& s : j.at("circuit"))
-      g.circuit.push_back({s.at("edge").get<int>(), s.at("from").get<int>(),
-                           s.at("to").get<int>(), s.value("forward", true)});
+    for (const json& s : j.at("circuit")) {
+      CircuitStep step{s.at("edge").get<int>(), s.at("from").get<int>(), s.at("to").get<int>(), true};
+      if (s.contains("forward")) {
+        step.forward = s.at("forward").get<bool>();
+      } else if (step.edge >= 0 && step.edge < g.num_edges()) {
+        // `forward` may be left out: from/to say which way an edge is walked, except on an edge
+        // whose two ends are one knot, where validate reports the step.
+        const std::array<int, 2>& ends = g.edges[step.edge].ends;
+        if (ends[0] == ends[1]) out.undirected_loop_steps.push_back(static_cast<int>(g.circuit.size()));
+        else step.forward = !(step.from == ends[1] && step.to == ends[0]);
+      }
+      g.circuit.push_back(step);
+    }
   }
 }
 

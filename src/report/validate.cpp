@@ -185,6 +185,16 @@ void check_circuit(Context& c) {
     return;
   }
   const auto& steps = g.circuit;
+  if (!c.result.undirected_loop_steps.empty()) {
+    const int i = c.result.undirected_loop_steps.front();
+    const int edge = steps[i].edge;
+    c.fail("circuit", "step " + std::to_string(i + 1) + " runs along edge " + std::to_string(edge) +
+                          ", whose two ends are knot " + std::to_string(g.edges[edge].ends[0]) +
+                          ", and gives no \"forward\": which way it is walked cannot be told from " +
+                          "\"from\" and \"to\" (" + std::to_string(c.result.undirected_loop_steps.size()) +
+                          " such step(s))");
+    return;
+  }
   std::vector<int> uses(g.num_edges(), 0);
   for (size_t i = 0; i < steps.size(); ++i) {
     const CircuitStep& s = steps[i];

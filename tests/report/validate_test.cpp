@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 
 #include "report/great_circles.h"
 #include "ropenet/core/knot_geometry.h"
@@ -213,6 +216,76 @@ TEST(Validate, ANetNoPairHoldsHasNoPlanToCheck) {
   EXPECT_NE(report.text().find("no anchor pair holds the net"), std::string::npos) << report.text();
   EXPECT_EQ(report.text().find("lift point"), std::string::npos) << report.text();
   EXPECT_EQ(report.text().find("unknown edge"), std::string::npos) << report.text();
+}
+
+// Removes every "forward" from the result's ropenet.json (DESIGN's circuit entries have none);
+// returns how many there were.
+int strip_forward(const std::string& dir) {
+  const std::string path = dir + "/ropenet.json";
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  int stripped = 0;
+  const std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& node) {
+    if (node.is_object()) stripped += static_cast<int>(node.erase("forward"));
+    if (node.is_structured())
+      for (auto& child : node) strip(child);
+  };
+  strip(j);
+  std::ofstream(path) << j.dump(1);
+  return stripped;
+}
+
+// Without "forward" the reader takes each step's way along its edge from "from", "to" and the
+// edge's ends: the circles' circuit walks two of its four edges backwards, and still passes.
+TEST(Validate, CircuitWithoutForwardIsInferred) {
+  const RunResult r = testing::great_circle_result();
+  const std::string dir = testing::scratch_dir("validate-no-forward") + "/result";
+  write_result_folder(r, dir);
+  EXPECT_EQ(strip_forward(dir), 4);
+  const LoadedResult loaded = load_result_folder(dir);
+  ASSERT_EQ(loaded.graph.circuit.size(), r.net->circuit.size());
+  for (size_t i = 0; i < loaded.graph.circuit.size(); ++i)
+    EXPECT_EQ(loaded.graph.circuit[i].forward, r.net->circuit[i].forward) << "step " << i + 1;
+  EXPECT_TRUE(loaded.undirected_loop_steps.empty());
+  const ValidationReport report = validate_result(loaded);
+  EXPECT_TRUE(report.ok()) << report.text();
+  EXPECT_EQ(status_of(report, "circuit"), Status::kPass) << report.text();
+  EXPECT_EQ(status_of(report, "turns"), Status::kPass) << report.text();
+}
+
+// One knot at the north pole and two loop edges, whole great circles through it (x–z and y–z
+// planes): a step along an edge whose two ends are one knot cannot be oriented from "from" and
+// "to", so there a missing "forward" fails the circuit check, by name.
+TEST(Validate, LoopEdgeStepWithoutForwardIsReported) {
+  RunResult r = testing::great_circle_result();
+  const double radius = 0.5;
+  const auto full_circle = [&](const Vec3& side) {
+    Polyline line = testing::half_circle(radius, side);
+    const Polyline back = reversed(testing::half_circle(radius, -side));
+    line.insert(line.end(), back.begin() + 1, back.end());
+    return line;
+  };
+  RopeGraph g;
+  g.nodes = {Vec3(0, 0, radius)};
+  g.edges.push_back({{0, 0}, full_circle(Vec3::UnitX()), EdgeKind::kKeyLoop});
+  g.edges.push_back({{0, 0}, full_circle(Vec3::UnitY()), EdgeKind::kAssistant});
+  // Leaving the pole counter-clockwise about +z: +x, +y, −x, −y.
+  g.rotation = {{HalfEdgeRef{0, 0}, HalfEdgeRef{1, 0}, HalfEdgeRef{0, 1}, HalfEdgeRef{1, 1}}};
+  g.circuit = {{0, 0, 0, true}, {1, 0, 0, true}};
+  r.net = g;
+  EXPECT_EQ(status_of(validate_written(r), "circuit"), Status::kPass);  // with "forward"
+
+  const std::string dir = testing::scratch_dir("validate-loop-no-forward") + "/result";
+  write_result_folder(r, dir);
+  EXPECT_EQ(strip_forward(dir), 2);
+  const LoadedResult loaded = load_result_folder(dir);
+  EXPECT_EQ(loaded.undirected_loop_steps, (std::vector<int>{0, 1}));
+  const ValidationReport report = validate_result(loaded);
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(status_of(report, "circuit"), Status::kFail);
+  EXPECT_NE(report.text().find("step 1 runs along edge 0, whose two ends are knot 0, and gives no \"forward\""),
+            std::string::npos)
+      << report.text();
 }
 
 }  // namespace

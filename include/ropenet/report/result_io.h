@@ -40,6 +40,9 @@ struct LoadedResult {
   RopeGraph graph;                      ///< nodes, edges, rotation, circuit
   bool has_rotation = false;
   bool has_circuit = false;
+  /// Circuit steps (0-based) on an edge whose two ends are one knot that give no "forward": the
+  /// way they walk it cannot be told from "from" and "to" (elsewhere it is inferred).
+  std::vector<int> undirected_loop_steps;
   std::optional<HoistPlan> hoist;
   std::optional<double> rope_diameter_m;
   double friction = 0;              ///< tightening's μ (0: frictionless balance)
