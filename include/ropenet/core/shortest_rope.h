@@ -1,5 +1,6 @@
 // The shortest rope between two fixed ends that keeps its clearance from the object (the inner
-// problem of paper §5.1: each edge is the shortest collision-free path between its knots).
+// problem of paper §5.1: each edge is the shortest collision-free path between its knots). In
+// core because three stages use it: tightening, the network's digons, the hoist's statics.
 #pragma once
 
 #include "ropenet/core/polyline.h"

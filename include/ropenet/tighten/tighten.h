@@ -1,7 +1,7 @@
 // Tightening (paper §5.1, Algorithm 1). Each edge becomes the shortest rope between its knots
 // that keeps the centre line at least the rope's radius outside the object — on the (offset)
 // surface where it wraps, straight where it spans a hollow — by projected Newton steps on a
-// block-tridiagonal system (tighten/shortest_rope) instead of the paper's heat-method paths
+// block-tridiagonal system (core/shortest_rope) instead of the paper's heat-method paths
 // through a tetrahedral mesh. Knots out of balance then move by Newton-sized steps with
 // back-tracking, their edges shortened again; no step may carry a point or a segment through
 // the object, let knots pass into each other, or change the order of the ropes at a knot.
