@@ -5,9 +5,9 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-namespace ropenet {
+#include "ropenet/core/vec3.h"
 
-using Vec3 = Eigen::Vector3d;
+namespace ropenet {
 
 /// A triangle mesh. Faces are counter-clockwise seen from outside on closed surfaces.
 struct TriMesh {

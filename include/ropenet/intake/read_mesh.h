@@ -6,17 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "ropenet/core/mesh.h"
+#include "ropenet/intake/raw_mesh.h"
 
 namespace ropenet {
-
-/// A polygon soup as read from a file: positions and polygons (0-based indices, ≥ 3 each).
-struct RawMesh {
-  std::vector<Vec3> points;               ///< every vertex of the file, in order
-  std::vector<std::vector<int>> polygons; ///< faces as read (triangles or larger polygons)
-  std::string format;                     ///< "obj", "off", "ply", "stl" or "shape"
-  std::string source;                     ///< file name or "shape:NAME", for messages
-};
 
 enum class MeshFormat { kUnknown, kObj, kOff, kPly, kStl };
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ropenet/core/mesh.h"
-#include "ropenet/intake/read_mesh.h"
+#include "ropenet/intake/raw_mesh.h"
 
 namespace ropenet {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "read_text.h"
-#include "ropenet/intake/read_mesh.h"
+#include "ropenet/intake/raw_mesh.h"
 
 namespace ropenet::intake_detail {
 
