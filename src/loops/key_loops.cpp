@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "loops/detail/face_regions.h"
 #include "loops/detail/loop_builders.h"
+#include "ropenet/core/face_regions.h"
 
 namespace ropenet {
 
@@ -22,8 +22,6 @@ int KeyLoopsResult::count(LoopSource source) const {
   return static_cast<int>(std::count_if(loops.begin(), loops.end(),
                                         [&](const KeyLoop& l) { return l.source == source; }));
 }
-
-namespace loops_detail {
 
 KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurve curve,
                       LoopSource source) {
@@ -59,8 +57,6 @@ KeyLoop make_key_loop(const TriMesh& mesh, const MeshAdjacency& adj, SurfaceCurv
   loop.curve = std::move(curve);
   return loop;
 }
-
-}  // namespace loops_detail
 
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options) {
@@ -156,7 +152,7 @@ std::vector<SurfaceCurve> plane_sections(const TriMesh& mesh, const MeshAdjacenc
 
 int pieces_after_cutting(const TriMesh& mesh, const std::vector<const SurfaceCurve*>& curves) {
   const MeshAdjacency adj(mesh);
-  return loops_detail::face_regions(mesh, adj, loops_detail::cut_edges(mesh, curves)).count;
+  return face_regions(mesh, adj, cut_edges(mesh, curves)).count;
 }
 
 }  // namespace ropenet

@@ -8,7 +8,7 @@
 
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/polyline.h"
-#include "ropenet/loops/reinforcement_loops.h"
+#include "ropenet/hoist/reinforcement_loops.h"
 
 namespace ropenet {
 namespace {
