@@ -117,7 +117,7 @@ constexpr double kOverRise = 1.0 / 3;
 // over all the others (kOverRise) and the others do. A rope leaving into the air, to a spout
 // or across a hollow, leaves the top of the knot's body in its place in the tie and may then
 // cross over its neighbours without touching them, so where its projection falls among
-// theirs says nothing about the tie (docs/design-notes.md, "A rope that leaves into the air").
+// theirs says nothing about the tie (docs/decisions/019-layout-rules.md).
 bool turns_once(const std::vector<Vec3>& directions, const Vec3& n, double tie_angle) {
   if (projections_turn_once(directions, n, tie_angle)) return true;
   for (size_t i = 0; i < directions.size(); ++i) {

@@ -11,7 +11,7 @@
 // where it landed. Sliding with friction is not followed (a node pulled along the surface
 // beyond its friction stays, and the QP then says the pair slips); what is, for pairs that do
 // not hold so, is the whole net sliding on a frictionless object (`FormFindingOptions::sliding`,
-// `slide` below): a balance that any friction admits. See docs/design-notes.md.
+// `slide` below): a balance that any friction admits. See docs/decisions/031-whole-net-slide.md.
 #include "hoist/detail/form_finding.h"
 
 #include <Eigen/SparseCholesky>

@@ -122,7 +122,7 @@ std::vector<size_t> closest_unheld(const std::vector<PairStatics>& solved, int b
 // The unheld pairs closest to balance (by the unmoved net's residual) are lifted, at most
 // `budget`: their loaded shape is found and taken where it comes closer to balance. A form costs
 // 5–300 ms and seldom holds: with every unheld pair of the 13 bench rows lifted (1844 forms), 7
-// held, all within the 29 closest to balance at their height (docs/design-notes.md). Each
+// held, all within the 29 closest to balance at their height (docs/decisions/034-hoist-stage-time.md). Each
 // form's time is added to its pair's (`ms`). Returns how many were lifted.
 int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
                  double weight, int budget, int threads, std::vector<PairStatics>& solved, std::vector<double>& ms) {
@@ -163,7 +163,7 @@ void solve_and_append(const NetStatics& model, const CandidateSet& set, const st
 // best plan varies smoothly along a family of pairs (one anchor sliding along its rope, the
 // other where the net crosses the vertical plane through it); where none is, the rest of the
 // fine grid is solved, as if there had been no coarse pass. The knight's 203-knot net: 170
-// pairs instead of 500, the same plan (docs/design-notes.md, "Coarse to fine").
+// pairs instead of 500, the same plan (docs/decisions/033-anchor-pairs-and-heights.md).
 SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget, const Vec3& lift, const Vec3& up,
                           double weight, double area, const MaterialSpec& material, const HoistOptions& opt) {
   constexpr size_t kCoarseStride = 4, kLeadersRefined = 8, kFewest = 100;
@@ -298,7 +298,7 @@ std::pair<int, int> family_of(const AnchorPair& p) {
 // shape's figures where it holds. The closest `kFirstSlides` go first; if one of those holds,
 // the next up to `choice` are slid too, for a choice among them; if none does, the next go in
 // fours until one holds, at most `budget` in all (pairs close in residual need not fail alike:
-// the table's first holding slide came 17th by residual alone; docs/design-notes.md). A round
+// the table's first holding slide came 17th by residual alone; docs/decisions/034-hoist-stage-time.md). A round
 // takes at most kPerFamily pairs of one family, and a family whose first kFamilyTrials slides
 // all stalled far from balance (kFarFloor of the weight or more, or no closer than the pair
 // was before it slid) is given up: the table's family that holds stalls at 10⁻⁵–10⁻² W where

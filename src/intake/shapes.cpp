@@ -287,7 +287,7 @@ std::vector<ShapeInfo> list_shapes() {
   return out;
 }
 
-std::string demo_shape_name() { return "dumbbell"; }  // the watering can, once its net tightens (design-notes)
+std::string demo_shape_name() { return "dumbbell"; }  // the watering can, once its net tightens (docs/decisions/047-demo-is-the-dumbbell.md)
 
 TriMesh make_shape(const std::string& name) {
   for (const ShapeEntry& e : shape_table())

@@ -1,5 +1,5 @@
 // Loops of our own where the segmentation leaves the object free (paper Fig. 33a fails here).
-// Rule (docs/design-notes.md, "Fallback loops"):
+// Rule (docs/method/loops.md, "Fallback loops"):
 //   R1 no key loop at all → cross-sections around the three principal axes: at each waist
 //      (a section clearly shorter than the longest ones on both sides) or else through the
 //      centroid;

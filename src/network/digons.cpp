@@ -2,7 +2,7 @@
 // nothing inside. Tightened, the two ropes fall onto one another (homotopic with the same ends)
 // and both knots are left with two ropes pulling one way. Contracting such a face merges its two
 // knots into one knot of degree four; the Euler characteristic, and so the surface the net
-// wraps, is unchanged (V − 1, E − 2, F − 1). docs/design-notes.md, "Empty digons".
+// wraps, is unchanged (V − 1, E − 2, F − 1). docs/decisions/012-empty-digons-and-fallen-loops.md.
 #include "network/detail/digons.h"
 
 #include <algorithm>

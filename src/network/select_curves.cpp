@@ -532,7 +532,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   Relax relax;
   relax.k1 = opt.k1;
   size_t next_relaxation = 0;
-  // Relaxations in order (docs/design-notes.md); as a last resort a loop that cannot take
+  // Relaxations in order (docs/method/network.md); as a last resort a loop that cannot take
   // part is left out of the net, and the program is built again without it.
   for (;;) {
     const CurveNetwork net = build_curve_network(mesh, loops, trace, opt.port_stride, active);

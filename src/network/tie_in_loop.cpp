@@ -1,5 +1,5 @@
-// Tying a reinforcement loop into the net as it stands (docs/design-notes.md, "Tying a loop
-// into the net").
+// Tying a reinforcement loop into the net as it stands
+// (docs/decisions/039-tie-in-loop.md).
 #include "ropenet/network/tie_in_loop.h"
 
 #include <algorithm>

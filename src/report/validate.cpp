@@ -265,7 +265,7 @@ void check_balance(Context& c) {
     c.skip("balance", "the net is not tightened yet");
     return;
   }
-  // The tightening's own model (docs/design-notes.md): rope clearance r, Coulomb friction μ
+  // The tightening's own model (docs/method/tighten.md): rope clearance r, Coulomb friction μ
   // where the rope touches, knots judged over their size.
   const double contact = std::max(c.opt.on_surface_unit, c.result.clearance_unit + 1e-3);
   const double mu = c.result.friction, reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;

@@ -176,7 +176,7 @@ TEST_P(Corpus, EveryKnotHasDegreeFourAndTheNetIsOnePiece) {
 // lowers it by two, so it is never above χ − 2 × the crossings selection counted unknotted (a
 // lower bound: a pair crossing twice is not counted). Where ropes still cross without a knot
 // the test is skipped, saying so: a known open defect of the network stage
-// (docs/design-notes.md, "Ropes crossing without a knot"), not a pass.
+// (docs/decisions/README.md, "Ropes crossing without a knot"), not a pass.
 TEST_P(Corpus, EveryCrossingOfTwoRopesIsAKnot) {
   const RopeGraph& g = result().graph;
   const TriMesh& s = result().surface;

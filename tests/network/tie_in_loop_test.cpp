@@ -1,5 +1,5 @@
-// Tying a reinforcement loop into a tightened net (docs/design-notes.md, "Tying a loop into the
-// net"): a knot of four ropes wherever the loop crosses a rope, the drawing kept.
+// Tying a reinforcement loop into a tightened net (docs/decisions/039-tie-in-loop.md):
+// a knot of four ropes wherever the loop crosses a rope, the drawing kept.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The layout rule for a rope that leaves its knot into the air (docs/design-notes.md, "A rope
-// that leaves into the air"): it leaves the top of the knot's body in its place in the tie and
+// The layout rule for a rope that leaves its knot into the air (docs/decisions/019-layout-rules.md):
+// it leaves the top of the knot's body in its place in the tie and
 // may cross over its neighbours, so its projection may fall anywhere among theirs — but only
 // if it rises clear of all of them, and only if the others keep their order. A flat knot
 // (normal +z) with ropes east, north, west, south, tied in that counter-clockwise order.

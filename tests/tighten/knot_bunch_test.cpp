@@ -1,4 +1,4 @@
-// The layout rule for touching knots (docs/design-notes.md, "Tighten", "Layout"): two knots
+// The layout rule for touching knots (docs/method/tighten.md, "Layout"): two knots
 // joined by an edge shorter than their size are judged as one bunch — the cyclic order of their
 // six outer ropes round the pair against the contracted rotation — because the short edge's own
 // direction is read inside the knots and means nothing. Tested on a flat pair (normal +z).

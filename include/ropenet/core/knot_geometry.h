@@ -47,7 +47,7 @@ std::vector<int> knot_bunch(const RopeGraph& graph, int node, double touch_lengt
 /// rotation.
 std::vector<HalfEdgeRef> bunch_rotation(const RopeGraph& graph, const std::vector<int>& bunch, double touch_length);
 
-/// The layout rule of the tightened net (docs/design-notes.md, "Tighten", "Layout"): a knot
+/// The layout rule of the tightened net (docs/method/tighten.md, "Layout"): a knot
 /// that touches no other knot must allow its rotation (geometry_allows_rotation, with the
 /// normal at its position); the knots of a bunch are judged as one, by the bunch's contracted
 /// rotation against the directions of its outer ropes seen from the bunch's centre (each read

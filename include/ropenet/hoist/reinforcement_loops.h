@@ -33,7 +33,7 @@ struct ReinforcementLoops {
 /// moving forward along the field (so it cannot fold back on itself). Kept: simple loops of at
 /// least min_length that do not run along a loop of `existing`; of new loops that cross each
 /// other, the shorter (paper §5.2). Unlike the paper, a loop may cross key loops: ours already
-/// do (the principal cross-sections of docs/design-notes.md), and the paper's rule leaves no
+/// do (the principal cross-sections of docs/method/loops.md), and the paper's rule leaves no
 /// loop at all on such objects (every field line crosses one of them). Deterministic.
 ReinforcementLoops reinforcement_loops(const TriMesh& mesh, const CrossField& field,
                                        const std::vector<KeyLoop>& existing, const std::vector<Vec3>& through,

@@ -1,7 +1,7 @@
 // Key loops (paper §4.1): closed curves at the places a rope must hold — necks, forks,
 // branches — from the boundaries of an SDF segmentation; plus loops of our own where the
 // segmentation leaves the object free (primitives, handles, large uncut parts), which the
-// paper cannot do (its Fig. 33a). The rule is in docs/design-notes.md.
+// paper cannot do (its Fig. 33a). The rule is in docs/method/loops.md.
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 // Tying a reinforcement loop into a net as it stands: a rigger's extra rope, knotted wherever
 // it crosses a rope of the net, the rest of the net left where it is. The paper instead adds the
 // loop to the key loops and makes the whole net again (§5.2), and a net made again does not
-// always tighten (docs/design-notes.md, "Tying a loop into the net").
+// always tighten (docs/decisions/039-tie-in-loop.md).
 #pragma once
 
 #include <optional>

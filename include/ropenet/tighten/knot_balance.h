@@ -1,4 +1,4 @@
-// Force balance at a knot of a tied net (docs/design-notes.md, "Tighten"). Paper eq. (11) is the
+// Force balance at a knot of a tied net (docs/method/tighten.md). Paper eq. (11) is the
 // balance of a rope sliding freely through its knots: one tension, the four unit tangents sum to
 // a push the surface can take. A net's knots are tied, so each of its four ropes may carry its
 // own tension; the net is balanced when tensions exist, none below `ratio` times the largest,

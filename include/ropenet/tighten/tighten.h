@@ -7,7 +7,7 @@
 // the object, let knots pass into each other, or change the order of the ropes at a knot.
 // It stops on force balance, not on a step count.
 //
-// Balance (docs/design-notes.md, "Tighten"): the paper's condition — the four unit tangents
+// Balance (docs/method/tighten.md): the paper's condition — the four unit tangents
 // sum to a push the surface can take, one tension through the knot — has no stable solution
 // on convex parts (a net over a ball or a cap slides off as its length goes down), so a tied
 // net is asked for instead: each rope at a knot may carry its own tension, none below

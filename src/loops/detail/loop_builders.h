@@ -26,7 +26,7 @@ void drop_bump_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<
 /// section through them, when it follows the loop closely and crosses no other loop.
 void replace_planar_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops);
 
-/// Adds fallback loops to `loops` where the rule of docs/design-notes.md asks for them;
+/// Adds fallback loops to `loops` where the rule of docs/method/loops.md asks for them;
 /// explains each addition (or failure) in `notes`.
 void add_fallback_loops(const TriMesh& mesh, const MeshAdjacency& adj, const KeyLoopsOptions& options,
                         std::vector<KeyLoop>& loops, std::vector<std::string>& notes);
