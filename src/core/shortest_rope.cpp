@@ -128,7 +128,7 @@ namespace {
 
 // Whether segment [a, b] keeps half the clearance from the object all along: the shortener's
 // own chords between points on a curved stretch of the offset surface dip into it too (by s²κ/8
-// at spacing s; the chords beside woody's rim fold to 0.70 of it), and the centre line must stay
+// at spacing s; beside a tight rim they were seen to fold to 0.70 of it), and the centre line must stay
 // outside (validate's penetration).
 bool keeps_clearance(const SurfaceDistance& distance, const Vec3& a, const Vec3& b, double clearance) {
   if (segment_crosses_object(distance, a, b)) return false;

@@ -4,8 +4,8 @@
 // ε: among contact forces that balance equally, the least. Without it a node the object presses
 // from two sides (a rope over a thin plate, a knot in a crease) can be squeezed by any force at
 // no cost: the optimum is unbounded along those forces, the interior point's iterates run off
-// along them, and its verdict turns on rounding (5 of the hammer's 12 statics QPs ended on the
-// iteration limit; with ε all 12 are solved in ~31 iterations, to residuals of 1e-13). ε is
+// along them, and its verdict turns on rounding (measured on a rope over a thin plate: QPs that
+// ended on the iteration limit are solved with ε in ~31 iterations, to residuals of 1e-13). ε is
 // 1e-6 of the mean rope compliance (forces in units of the largest load): it moves the tensions
 // by about a millionth, and cannot change whether a balance exists.
 #include "ropenet/hoist/cable_statics.h"

@@ -25,14 +25,16 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+// Newton-step budgets (counts, so the result does not depend on the machine). A lift settles
+// in far fewer than kNewtonSteps. A slide (the whole net on a frictionless object) either settles
+// — measured on the development inputs: within 60–250 steps over all its rounds — or stalls well
+// short of balance at a mechanism of the net, where more steps settle nothing more; kSlideSteps
+// is above the slowest settling slide seen. A slide whose residual has not halved in
+// kSlidePatience steps of a round is stalled and gives up there: no slide that settled went so
+// long without halving, and those that did not settle spent 35–60 % of their steps after it
+// (docs/decisions/034-hoist-stage-time.md).
 constexpr int kNewtonSteps = 200;
-// Over all of a slide's rounds: the boxes' slides that hold take 60–130, the table's 249; the
-// others measured stall well short of balance (a frictionless slide that does not settle), and
-// 500 steps settle none of the table's more. 300 leaves the table a margin.
 constexpr int kSlideSteps = 300;
-// A slide whose residual has not halved in this many Newton steps of a round is stalled: it
-// gives up there. Of the table's 18 slides and the teapot's 24 none that settled went so long
-// without halving; those that did not settle spent 35–60 % of their steps after it.
 constexpr int kSlidePatience = 100;
 // Newton may stall short of its tolerance; that close, the QP on the found geometry settles
 // the last digits (or says the pair does not hold).

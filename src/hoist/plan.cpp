@@ -13,7 +13,10 @@
 namespace ropenet {
 namespace {
 
-constexpr double kLargestFirstPenalty = 1e7;  // a first QP that needed more is not followed
+// The largest elastic penalty (forces in units of the largest load) the first pair's QP may hand
+// on as the others' start: three orders above the solver's first, the most a net near a
+// mechanism was seen to need; a first QP that needed more is not a start worth following.
+constexpr double kLargestFirstPenalty = 1e7;
 
 double top_of(const TriMesh& surface, const Vec3& up) {
   double top = -1e300;
@@ -80,8 +83,8 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
   const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
                                           static_cast<int>(pairs.size())));
   // The first pair, alone: its QP tells the elastic penalty the net's QPs need (a net near a
-  // mechanism, as the mug's, needs 10⁷ where most need 10⁴: one run instead of two), and the
-  // others start there — the same start whatever the thread count.
+  // mechanism needs a penalty a thousand times the usual: found once, not again for each pair),
+  // and the others start there — the same start whatever the thread count.
   const auto first_start = std::chrono::steady_clock::now();
   out[0] = model.solve(*pairs[0], lift, up, weight, {net});
   ms[0] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_start).count();
@@ -157,24 +160,24 @@ void solve_and_append(const NetStatics& model, const CandidateSet& set, const st
 }
 
 // The unmoved statics of a height's pairs: all of them, or past the budget an even thinning
-// (the fine grid), solved coarse to fine. Every kCoarseStride-th pair of the fine grid goes
+// (the fine grid), solved coarse to fine. Every coarse_stride-th pair of the fine grid goes
 // first; where some of those are safe, the fine grid is solved only around the
-// kLeadersRefined best of them (the pairs between each and its coarse neighbours), for the
+// leaders_refined best of them (the pairs between each and its coarse neighbours), for the
 // best plan varies smoothly along a family of pairs (one anchor sliding along its rope, the
 // other where the net crosses the vertical plane through it); where none is, the rest of the
-// fine grid is solved, as if there had been no coarse pass. The knight's 203-knot net: 170
-// pairs instead of 500, the same plan (docs/decisions/033-anchor-pairs-and-heights.md).
+// fine grid is solved, as if there had been no coarse pass
+// (docs/decisions/033-anchor-pairs-and-heights.md).
 SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget, const Vec3& lift, const Vec3& up,
                           double weight, double area, const MaterialSpec& material, const HoistOptions& opt) {
-  constexpr size_t kCoarseStride = 4, kLeadersRefined = 8, kFewest = 100;
+  const size_t stride = opt.search.coarse_stride, leaders_kept = opt.search.leaders_refined;
   const std::vector<size_t> fine = evenly_spread(set.pairs.size(), budget);
   SolvedPairs out;
-  if (!opt.coarse_to_fine || fine.size() < kFewest) {
+  if (!opt.coarse_to_fine || fine.size() < static_cast<size_t>(opt.search.fewest_for_coarse)) {
     solve_and_append(model, set, fine, lift, up, weight, opt.threads, out);
     return out;
   }
   std::vector<size_t> coarse, rest;
-  for (size_t k = 0; k < fine.size(); ++k) (k % kCoarseStride == 0 ? coarse : rest).push_back(k);
+  for (size_t k = 0; k < fine.size(); ++k) (k % stride == 0 ? coarse : rest).push_back(k);
   const auto pairs_at = [&](const std::vector<size_t>& positions) {
     std::vector<size_t> out;
     for (size_t k : positions) out.push_back(fine[k]);
@@ -196,12 +199,12 @@ SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int 
     return out;
   }
   std::stable_sort(leaders.begin(), leaders.end(), [](const Leader& a, const Leader& b) { return a.score < b.score; });
-  if (leaders.size() > kLeadersRefined) leaders.resize(kLeadersRefined);
+  if (leaders.size() > leaders_kept) leaders.resize(leaders_kept);
   std::vector<size_t> around;
   for (const Leader& l : leaders)
-    for (size_t k = l.position >= kCoarseStride ? l.position - kCoarseStride + 1 : 0;
-         k < std::min(fine.size(), l.position + kCoarseStride); ++k)
-      if (k % kCoarseStride != 0) around.push_back(k);
+    for (size_t k = l.position >= stride ? l.position - stride + 1 : 0;
+         k < std::min(fine.size(), l.position + stride); ++k)
+      if (k % stride != 0) around.push_back(k);
   std::sort(around.begin(), around.end());
   around.erase(std::unique(around.begin(), around.end()), around.end());
   solve_and_append(model, set, pairs_at(around), lift, up, weight, opt.threads, out);
@@ -273,18 +276,17 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
   return refined;
 }
 
-// Slides that stalled at one floor, the same to 1 %: a mechanism of the net that no pair's
-// slide gets past (all 24 of the teapot's stalled at 0.06 W; the table's first two, at 0.02 and
-// 0.05 W, did not, and its 17th held).
-bool stalled_alike(const std::vector<PairStatics>& slid) {
-  constexpr double kSameFloor = 0.01;
+// Slides that stalled at one floor, the same to `same_floor` (relative): a mechanism of the
+// net that no pair's slide gets past. Slides that stall at different floors are not alike, and
+// one further down the list may still hold.
+bool stalled_alike(const std::vector<PairStatics>& slid, double same_floor) {
   double lo = INFINITY, hi = 0;
   for (const PairStatics& s : slid) {
     if (s.slide_stalled_at <= 0) return false;
     lo = std::min(lo, s.slide_stalled_at);
     hi = std::max(hi, s.slide_stalled_at);
   }
-  return slid.size() >= 2 && hi <= (1 + kSameFloor) * lo;
+  return slid.size() >= 2 && hi <= (1 + same_floor) * lo;
 }
 
 // A pair's family: the two edges its anchors are on. A family's pairs have their anchors on
@@ -295,38 +297,36 @@ std::pair<int, int> family_of(const AnchorPair& p) {
 
 // At a height where no pair is safe, the pairs that neither the unmoved nor the lifted net
 // holds may hold once the whole net slides: the closest to balance are slid, and take the slid
-// shape's figures where it holds. The closest `kFirstSlides` go first; if one of those holds,
+// shape's figures where it holds. The closest `first_slides` go first; if one of those holds,
 // the next up to `choice` are slid too, for a choice among them; if none does, the next go in
-// fours until one holds, at most `budget` in all (pairs close in residual need not fail alike:
-// the table's first holding slide came 17th by residual alone; docs/decisions/034-hoist-stage-time.md). A round
-// takes at most kPerFamily pairs of one family, and a family whose first kFamilyTrials slides
-// all stalled far from balance (kFarFloor of the weight or more, or no closer than the pair
-// was before it slid) is given up: the table's family that holds stalls at 10⁻⁵–10⁻² W where
-// the others stall at 0.02–0.9 W; the mug's first net's pairs, 3·10⁻⁵ W from balance, stall at
-// 10⁻⁴–0.03 W. Returns how many were slid; `held` counts those that hold.
+// batches until one holds, at most `budget` in all (pairs close in residual need not fail
+// alike: the residual of the unmoved net ranks the slides only roughly). A batch takes at most
+// slides_per_family pairs of one family, and a family whose first family_trials slides all
+// stalled far from balance (far_floor of the weight or more, or no closer than the pair was
+// before it slid) is given up: a family whose slides hold stalls orders of magnitude closer to
+// balance than one that does not (docs/decisions/034-hoist-stage-time.md). Returns how many
+// were slid; `held` counts those that hold.
 int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
-                  double weight, int choice, int budget, int threads, std::vector<PairStatics>& solved, int& held) {
-  constexpr size_t kFirstSlides = 2, kSlideBatch = 4;
-  constexpr int kPerFamily = 2, kFamilyTrials = 3;
-  constexpr double kFarFloor = 0.01;
+                  double weight, int choice, int budget, const HoistSearchOptions& search, int threads,
+                  std::vector<PairStatics>& solved, int& held) {
   const std::vector<size_t> unheld = closest_unheld(solved, static_cast<int>(solved.size()));
   struct Family {
     int slid = 0, far = 0;  // slides, and of those the ones that stalled far from balance
-    bool given_up() const { return slid >= kFamilyTrials && far == slid; }
+    bool given_up(int trials) const { return slid >= trials && far == slid; }
   };
   std::map<std::pair<int, int>, Family> families;
   std::vector<char> taken(unheld.size(), 0);
   int slid_count = 0, held_here = 0;
   for (bool first = true; slid_count < budget; first = false) {
     // This round's size: the first two; after a hold, up to `choice` in all; else four more.
-    const int want = first ? static_cast<int>(kFirstSlides)
+    const int want = first ? search.first_slides
                      : held_here > 0 ? choice - slid_count
-                                     : std::min(static_cast<int>(kSlideBatch), budget - slid_count);
+                                     : std::min(search.slide_batch, budget - slid_count);
     std::vector<size_t> round;  // positions in `unheld`
     std::map<std::pair<int, int>, int> in_round;
     for (size_t k = 0; k < unheld.size() && static_cast<int>(round.size()) < want; ++k) {
       const std::pair<int, int> family = family_of(*pairs[unheld[k]]);
-      if (taken[k] || families[family].given_up() || in_round[family] >= kPerFamily) continue;
+      if (taken[k] || families[family].given_up(search.family_trials) || in_round[family] >= search.slides_per_family) continue;
       round.push_back(k);
       ++in_round[family];
     }
@@ -340,7 +340,7 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
       Family& family = families[family_of(*leaders[r])];
       ++family.slid;
       const double floor = slid[r].slide_stalled_at, before = solved[unheld[round[r]]].max_residual;
-      family.far += !slid[r].feasible && floor > 0 && (floor >= kFarFloor * weight || floor >= before);
+      family.far += !slid[r].feasible && floor > 0 && (floor >= search.far_floor * weight || floor >= before);
       if (!slid[r].feasible) continue;
       solved[unheld[round[r]]] = slid[r];
       ++held_here;
@@ -348,7 +348,7 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
     slid_count += static_cast<int>(round.size());
     // Past the first round, a round that held ends it (the choice is made from what holds).
     if (held_here > 0 && !first) break;
-    if (held_here == 0 && first && stalled_alike(slid)) break;
+    if (held_here == 0 && first && stalled_alike(slid, search.same_floor)) break;
   }
   held += held_here;
   return slid_count;
@@ -470,7 +470,8 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
       });
     };
     // Where the unmoved net already has safe pairs, lifted forms of the unheld ones only add
-    // alternatives (the capsule's plan: 0.06 % less stress sum; the knight's lifts: 1.2 s).
+    // alternatives: a plan barely better (measured: under 0.1 % of the stress sum) for seconds of
+    // form-finding, so they are sought only where no unmoved pair is safe.
     const int lifts = any_safe_in(solved) ? 0 : opt.max_pairs_form_found - st.form_found_pairs;
     if (opt.form_finding)
       st.form_found_pairs += lift_leaders(model, pairs, lift, up, weight, lifts, opt.threads, solved, ms);
@@ -485,8 +486,8 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     // A net whose slides have not held at one height seldom holds slid at another.
     const bool slides_hold = st.slid_held > 0 || st.slid_pairs == 0;
     if (opt.form_finding && !any_safe && slides_hold)
-      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.max_slid_pairs, opt.threads,
-                                     solved, st.slid_held);
+      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.max_slid_pairs, opt.search,
+                                     opt.threads, solved, st.slid_held);
     st.slid_seconds += seconds_between(t3, std::chrono::steady_clock::now());
     // In list order, whatever the thread count: the same plan every time.
     for (size_t i = 0; i < pairs.size(); ++i) {

@@ -297,7 +297,7 @@ Cap knotted_cap(const TriMesh& mesh, const MeshAdjacency& adj, const TriangleTre
     return true;
   };
   // A single knot (k = 2) sits at the apex unless its ropes pull it off (then `balanced_vertex`:
-  // the middle of a table's foot, not a corner or the inside of a spout's mouth);
+  // the middle of the end of a thin part, not a corner or the inside of a hollow end);
   // several share the deep part of the side, each near its group of nodes.
   std::vector<int> knots;
   // A knot needs a free neighbour for each of its four paths.

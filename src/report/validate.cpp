@@ -150,7 +150,7 @@ void check_rotation(Context& c) {
       ++bundled;
       // The geometry cannot tell the order of ropes side by side, so it cannot judge the turns
       // there either: they are judged by the file's order (the one the rope is tied in). By the
-      // geometry's, the alligator's circuit seemed to go straight through its knot 7.
+      // geometry's, a circuit can seem to go straight through such a knot when it does not.
       c.geometric_rotation[n].reset();
       continue;
     }

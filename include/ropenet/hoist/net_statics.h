@@ -17,6 +17,30 @@
 
 namespace ropenet {
 
+/// How the hoist stage spends its fixed-geometry statics: counts and shares, so the plan does
+/// not depend on the machine (docs/method/hoist.md, "Search"; the measurements behind the values
+/// in docs/decisions/034-hoist-stage-time.md). The chain they steer is the planning of
+/// docs/method/hoist.md; each value is a budget of that search, not a property of an object.
+struct HoistSearchOptions {
+  /// Coarse to fine: every coarse_stride-th pair of a height's even thinning is solved first; the
+  /// best plan varies smoothly along a family of pairs, so where some are safe the rest is solved
+  /// only between the leaders_refined best of them and their coarse neighbours.
+  int coarse_stride = 4;
+  int leaders_refined = 8;
+  int fewest_for_coarse = 100;  ///< a height with fewer pairs is solved whole
+  /// Slides: the first_slides pairs closest to balance first, then slide_batch at a time, at most
+  /// slides_per_family of one family (anchors on the same two edges: their nets slide alike) a
+  /// batch; a family whose first family_trials slides all stalled far from balance is given up.
+  int first_slides = 2;
+  int slide_batch = 4;
+  int slides_per_family = 2;
+  int family_trials = 3;
+  double far_floor = 0.01;      ///< share of the weight: a slide stalled this far or farther is far
+  /// Slides stalled at one floor within this relative spread meet a mechanism of the net that no
+  /// pair's slide gets past: the rest are not slid.
+  double same_floor = 0.01;
+};
+
 struct HoistOptions {
   std::string material = "nylon";
   double rope_diameter_m = 0.01;
@@ -48,6 +72,7 @@ struct HoistOptions {
   /// Solve a height's pairs coarse to fine (every 4th first, then around the best safe ones;
   /// the rest only where none is safe); false: every pair of the even thinning.
   bool coarse_to_fine = true;
+  HoistSearchOptions search;
   CandidateOptions candidates;
 };
 

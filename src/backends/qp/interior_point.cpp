@@ -19,7 +19,7 @@
 //  2. Otherwise the QP is infeasible or ρ was too small. If the slacks all but vanished (their
 //     residual below 1e-4), ρ was most likely too small (multipliers that large come from a
 //     near-mechanism of the net): the elastic QP with ρ × 10³ goes first, and an x it finds
-//     within the tolerance proves the QP feasible (the mug's nets: two runs instead of four).
+//     within the tolerance proves the QP feasible (one run more instead of three).
 //     Then phase 1, min Σ(s⁺ + s⁻) with x free of
 //     cost, is a feasible and bounded LP, which the same method solves reliably; its optimum is
 //     the least residual any x ≥ 0 achieves. Above the feasibility tolerance: kInfeasible,
@@ -393,9 +393,9 @@ double optimality_error(const Phase& p, const Iterate& it, const Residuals& r) {
 /// run stops there (kResidualStays): for phase 1 the least residual is far above the tolerance,
 /// the net slips (kVerdictError: its x is the one reported, to a few digits); for an elastic
 /// run its slacks stay, and phase 1 decides (kSlacksStayError: its x is thrown away). (A degenerate phase
-/// 1 can creep on to the iteration limit at errors of 1e-7: 43 of the knight's 500 statics gave
-/// no verdict so, after 335 iterations each; an elastic run whose slacks stay spent a third of
-/// its iterations on the digits of an x that is then thrown away.)
+/// 1 can creep on to the iteration limit at errors of 1e-7, giving no verdict after hundreds of
+/// iterations; an elastic run whose slacks stay spends a third of its iterations on the digits of
+/// an x that is then thrown away; docs/decisions/035-qp-interior-point.md.)
 PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& options,
                        const VectorXd* row_weight = nullptr, double verdict_error = kVerdictError) {
   PhaseOutcome out;
@@ -447,8 +447,8 @@ PhaseOutcome run_phase(const Phase& p, NormalMatrix& normal, const QpOptions& op
     rc = (-it.v.cwiseProduct(it.z) - affine.v.cwiseProduct(affine.z)).array() + sigma * mu;
     direction(p, normal, it, r, theta, rc, scratch, d);
     // Separate primal and dual step lengths: the primal step is usually the one cut short (by
-    // x near a bound) and a common step held the dual back with it (knight: 20 % fewer
-    // iterations, the same plans). The dual residual mixes the two steps (through Qx), so it
+    // x near a bound) and a common step held the dual back with it (measured on large nets: a
+    // fifth fewer iterations, the same plans). The dual residual mixes the two steps (through Qx), so it
     // no longer shrinks by a known factor; the stopping test reads it as recomputed each
     // iteration, so a run it kept from converging would end without a verdict, not a wrong one.
     const double alpha_primal = std::min(1.0, kStepToBoundary * longest_step(it.v, d.v));
