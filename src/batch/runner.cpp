@@ -17,6 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "ropenet/batch/batch.h"
 #include "ropenet/core/errors.h"
 #include "ropenet/report/result_io.h"
@@ -205,6 +207,7 @@ class BatchRunner {
     rec.peak_memory_mb = usage.ru_maxrss / 1024.0;  // Linux: kilobytes
     if (WIFEXITED(status)) rec.exit_code = WEXITSTATUS(status);
     read_run_log(read_file(log_path(r.model)), rec);
+    written_stage_times(r.model, rec);
     if (r.timed_out) {
       rec.exit_code = -1;
       rec.status = "timed out";
@@ -218,6 +221,18 @@ class BatchRunner {
     ++done_;
     say("[" + std::to_string(done_) + "/" + std::to_string(total_) + "] " + rec.name + ": " + rec.status +
         (rec.message.empty() ? "" : " (" + rec.message + ")") + ", " + std::to_string(rec.seconds).substr(0, 5) + " s");
+  }
+
+  // Where the run wrote its result, the stage times of the net it wrote (the log's are the first
+  // pass's; a repair try's stages run quietly) and the repair's, from its ropenet.json.
+  void written_stage_times(const BatchModel& m, ModelRecord& rec) const {
+    const fs::path json_path = result_dir(m) / "ropenet.json";
+    if (!fs::exists(json_path)) return;
+    const nlohmann::json j = nlohmann::json::parse(read_file(json_path.string()), nullptr, false);
+    if (j.is_discarded() || !j.contains("timings_s") || !j["timings_s"].is_object()) return;
+    rec.stage_seconds.clear();
+    for (const auto& [stage, seconds] : j["timings_s"].items())
+      if (stage != "total" && seconds.is_number()) rec.stage_seconds.emplace_back(stage, seconds.get<double>());
   }
 
   // `ropenet validate` on a written result; its failures go into the record's message.

@@ -88,6 +88,7 @@ std::vector<Column> columns() {
     const std::string name = stage_name(s);
     c.push_back(figure(name + "_s", [name](const ModelRecord& r) { return stage_time(r, name); }, 2));
   }
+  c.push_back(figure("repair_s", [](const ModelRecord& r) { return stage_time(r, "repair"); }, 2));
   c.push_back(figure("total_s", [](const ModelRecord& r) { return r.seconds; }, 2));
   c.push_back(figure("peak_mb", [](const ModelRecord& r) { return r.peak_memory_mb; }, 0));
   return c;

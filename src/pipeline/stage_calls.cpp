@@ -229,8 +229,7 @@ TieInOptions tie_in_options(const IntakeResult& intake, const RunOptions& option
 NetRepairOptions repair_options(const IntakeResult& intake, const RunOptions& options) {
   NetRepairOptions ro;
   ro.budget = options.repair_budget;
-  ro.rope_clearance = rope_clearance_unit(intake, options);
-  ro.knot_reach = kKnotSizeRadii * ro.rope_clearance;
+  ro.knot_reach = kKnotSizeRadii * rope_clearance_unit(intake, options);
   return ro;
 }
 

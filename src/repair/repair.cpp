@@ -120,7 +120,7 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     if (current.tightened && !current.unwritable.empty()) {
       propose_leave_outs(current);
       exhausted_ = true;
-    } else if (options_.reinforce && current.hoist && !current.hoist->plan.valid) {
+    } else if (current.hoist && !current.hoist->plan.valid) {
       propose_reinforcement(current, notes);
       exhausted_ = reinforce_step_ >= 3;
     } else {

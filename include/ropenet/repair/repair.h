@@ -76,8 +76,6 @@ struct NetRepairOptions {
   /// Unit frame: an assistant curve or key loop passing within this of a knot goes through it
   /// (the knot's size: kKnotSizeRadii rope clearances).
   double knot_reach = 0.03;
-  double rope_clearance = 0.005;      ///< unit frame, for the reinforcement loops' placement
-  bool reinforce = true;              ///< repair unsafe plans too (false: only nets that do not settle)
 };
 
 /// The object the repairs are computed on (unit frame).
