@@ -14,6 +14,7 @@
 #include "ropenet/core/rope_graph.h"
 #include "ropenet/intake/intake.h"
 #include "ropenet/intake/read_mesh.h"
+#include "ropenet/intake/rope_size.h"
 #include "ropenet/field/cross_field.h"
 #include "ropenet/hoist/plan.h"
 #include "ropenet/loops/key_loops.h"
@@ -60,16 +61,6 @@ struct RunResult {
   std::vector<StageTiming> timings;    ///< per completed stage
   double total_seconds = 0;
 };
-
-/// The rope's radius in the unit frame.
-double rope_radius_unit(const IntakeResult& intake, const RunOptions& options);
-
-/// The clearance the rope's centre line keeps from the surface (unit frame): the rope's radius,
-/// but at least kClearanceFloor of the surface's mean edge length. A rope much thinner than the
-/// mesh's triangles cannot be drawn closer than the sag of its chords across them: dragged, its
-/// chords cut the surface between their points, and no knot can move.
-double rope_clearance_unit(const IntakeResult& intake, const RunOptions& options);
-inline constexpr double kClearanceFloor = 0.2;
 
 /// Reads `path` ("shape:NAME" builds a built-in object). Throws InputError.
 RawMesh load_input(const std::string& path);

@@ -7,7 +7,7 @@
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/materials.h"
-#include "ropenet/pipeline.h"
+#include "ropenet/intake/rope_size.h"
 #include "ropenet/tighten/net_metrics.h"
 
 namespace ropenet {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "ropenet/loops/key_loops.h"
+#include "ropenet/loops/key_loop.h"
 
 namespace ropenet::loops_detail {
 
