@@ -20,8 +20,9 @@ NODE_PACKAGES := $(if $(shell command -v node 2>/dev/null),,nodejs) $(if $(shell
 
 .PHONY: demo test check sanitize deps build clean
 
+# Exit 5 (the net written but marked not safe to lift, docs/cli.md) still has a report page.
 demo: build
-	./$(BUILD)/ropenet demo -o out/demo
+	./$(BUILD)/ropenet demo -o out/demo || [ $$? -eq 5 ]
 	node viewer/screenshot.mjs out/demo/report.html out/demo/report.png
 
 # Test tiers are ctest labels (tests/CMakeLists.txt): unit, corpus (every shared model and

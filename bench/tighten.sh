@@ -17,7 +17,7 @@ import json, sys
 name, path = sys.argv[1:3]
 j = json.load(open(path)); t = j["tightening"]
 print(f"| {name} | {t['length_before_unit']:.2f} | {t['length_after_unit']:.2f} | {t['rounds']} | {t['max_residual']:.3f} | "
-      f"{t['max_equal_tension_residual']:.3f} | {t['min_tension_evenness']:.2f} | {t['tightness_max']:.3f} | "
+      f"{t['one_tension']['max_friction_held']:.3f} | {t['min_tension_evenness']:.2f} | {t['tightness_max']:.3f} | "
       f"{t['max_penetration_unit']:.4f} | {j['timings_s']['tighten']:.2f} | written, balanced |")
 PY
   else

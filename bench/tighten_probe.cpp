@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   const SurfaceDistance dist(r.intake.surface);
   const auto inc = incident_halfedges(t.graph);
   std::printf("restored %d uncrossed %d len %.4f -> %.4f rounds %d moves %d rejected %d blocked %d maxres %.4f eqres %.3f even %.2f/%.2f layout %d touching %d knot_size %.4f\n", t.stats.restored_knots, t.stats.uncrossed_knots, t.stats.length_before,
-              t.stats.length_after, t.stats.rounds, t.stats.knot_moves, t.stats.rejected_moves, t.stats.blocked_edges, t.stats.max_residual, t.stats.max_equal_tension_residual, t.stats.min_evenness, t.stats.mean_evenness, t.stats.layout_kept, t.stats.touching_edges, t.stats.knot_size);
+              t.stats.length_after, t.stats.rounds, t.stats.knot_moves, t.stats.rejected_moves, t.stats.blocked_edges, t.stats.max_residual, t.stats.max_one_tension_friction_held, t.stats.min_evenness, t.stats.mean_evenness, t.stats.layout_kept, t.stats.touching_edges, t.stats.knot_size);
   // Ropes passing through one another: segments of two edges nearer than the rope's radius,
   // away from the knots (a knot's size) — crossings the shortener made or kept — in the net
   // as selected and as tightened.

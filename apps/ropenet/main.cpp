@@ -1,6 +1,7 @@
 // ropenet command line (DESIGN §5): run, demo, shapes, validate, batch.
 // Exit codes: 0 ok · 1 validate found a broken invariant · 2 usage · 3 bad input ·
-// 4 no valid net (or a stage not implemented yet) · 5 net written but no safe hoist plan.
+// 4 no valid net (or a stage not implemented yet) · 5 net written but not safe to lift (no safe hoist
+// plan, or the tight net would slide at one tension).
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <cstdio>
@@ -152,6 +153,22 @@ std::string why_no_safe_plan(const RunResult& result) {
   return text;
 }
 
+// Why the tightened net would not stay as written: knots its ropes would pull across the
+// surface if the rope carried one tension, as a net tied from one rope and pulled tight does.
+std::string why_not_tight(const TightenStats& t) {
+  size_t worst = 0;
+  for (size_t k = 0; k < t.one_tension.size(); ++k)
+    if (t.one_tension[k].friction_held > t.one_tension[worst].friction_held) worst = k;
+  char text[300];
+  std::snprintf(text, sizeof text,
+                "the tightened net would slide at one tension: %d of %zu knots are out of balance with friction %.3g "
+                "(the most knot %zu, residual %.3g of the tension; %.3g frictionless)",
+                t.sliding_knots, t.one_tension.size(), kOneTensionFrictionShare * t.friction, worst,
+                t.one_tension.empty() ? 0.0 : t.one_tension[worst].friction_held,
+                t.one_tension.empty() ? 0.0 : t.one_tension[worst].frictionless);
+  return text;
+}
+
 int do_run(const RunArgs& a, const CLI::App* cmd) {
   const RunOptions options = finish_options(a, cmd);
   const std::string out = a.out.empty() ? default_out(a.mesh) : a.out;
@@ -162,6 +179,11 @@ int do_run(const RunArgs& a, const CLI::App* cmd) {
   if (result.hoist && !result.hoist->valid) {
     std::fprintf(stderr, "ropenet: error: %s; net written to %s, plan marked invalid\n", why_no_safe_plan(result).c_str(),
                  out.c_str());
+    return static_cast<int>(ExitCode::kNoSafeHoist);
+  }
+  if (result.tightening && !result.tightening->holds_at_one_tension) {
+    std::fprintf(stderr, "ropenet: error: %s; net written to %s, marked as not holding\n",
+                 why_not_tight(*result.tightening).c_str(), out.c_str());
     return static_cast<int>(ExitCode::kNoSafeHoist);
   }
   if (a.quiet) return 0;

@@ -160,7 +160,7 @@ std::string status_for_exit(int code) {
     case 2: return "usage";
     case 3: return "bad input";
     case 4: return "no net";
-    case 5: return "no safe plan";
+    case 5: return "not safe to lift";
     case 70: return "internal error";
     default: return "exit " + std::to_string(code);
   }

@@ -82,6 +82,18 @@ json options_json(const RunOptions& o) {
           {"keep_intermediate", o.keep_intermediate}};
 }
 
+// The tight net judged at one tension (paper eq. 11; knot_balance.h): per knot, and whether
+// any would slide.
+json one_tension_json(const TightenStats& t) {
+  json knots = json::array();
+  for (size_t k = 0; k < t.one_tension.size(); ++k)
+    knots.push_back({{"knot", k}, {"frictionless", t.one_tension[k].frictionless},
+                     {"friction_held", t.one_tension[k].friction_held}});
+  return {{"friction_used", kOneTensionFrictionShare * t.friction}, {"tolerance", t.residual_tol},
+          {"max_frictionless", t.max_one_tension_frictionless}, {"max_friction_held", t.max_one_tension_friction_held},
+          {"sliding_knots", t.sliding_knots}, {"holds", t.holds_at_one_tension}, {"knots", knots}};
+}
+
 void add_net_json(json& j, const RopeGraph& g, const Frame& frame) {
   for (int n = 0; n < g.num_nodes(); ++n)
     j["nodes"].push_back({{"id", n}, {"position", vec(frame.to_model(g.nodes[n]))}});
@@ -396,7 +408,6 @@ json result_json(const RunResult& r) {
                        {"uncrossed_knots", t.uncrossed_knots},  {"restored_knots", t.restored_knots},
                        {"straightened_points", t.straightened_points},
                        {"max_residual", t.max_residual},        {"mean_residual", t.mean_residual},
-                       {"max_equal_tension_residual", t.max_equal_tension_residual},
                        {"tension_ratio", t.tension_ratio},      {"min_tension_evenness", t.min_evenness},
                        {"mean_tension_evenness", t.mean_evenness},
                        {"min_edge_length_unit", t.min_edge_length}, {"touching_edges", t.touching_edges},
@@ -407,6 +418,7 @@ json result_json(const RunResult& r) {
                        {"tightness_max", t.tightness_max},      {"tightness_min", t.tightness_min},
                        {"tightness_mean", t.tightness_mean},    {"tightness_edges", t.tightness_edges},
                        {"tightness_step_unit", t.tightness_step}, {"max_penetration_unit", t.max_penetration}};
+    j["tightening"]["one_tension"] = one_tension_json(t);
   }
   if (r.curves) {
     j["trace_summary"] = trace_summary_json(*r.curves);

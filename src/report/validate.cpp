@@ -256,6 +256,34 @@ void check_penetration(Context& c) {
                                  " (unit frame) into the object");
 }
 
+// The forces at knot n of the written net, read as the tightening reads them
+// (docs/method/tighten.md): rope clearance r, Coulomb friction where the rope touches, the
+// ropes' directions over the knot's size, its body's normals, the knots it touches.
+double written_contact(const Context& c) { return std::max(c.opt.on_surface_unit, c.result.clearance_unit + 1e-3); }
+
+KnotForces written_knot_forces(const Context& c, int n) {
+  const double contact = written_contact(c);
+  const double reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;
+  const double touch = c.result.min_edge_length_unit * kTouchBand;
+  KnotForces knot;
+  for (const HalfEdgeRef& h : c.incident[n]) {
+    knot.directions.push_back(halfedge_direction(c.graph, h, reach));
+    if (polyline_length(c.graph.edges[h.edge].polyline) <= touch) knot.touching.push_back(knot.directions.back());
+  }
+  const TriangleTree::Closest cl = c.tree->closest_point(c.graph.nodes[n]);
+  const double d = std::sqrt(cl.squared_distance);
+  knot.normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
+  knot.in_contact = d <= contact + kKnotThicknessRadii * c.result.clearance_unit;  // as knot_forces reads it
+  for (const HalfEdgeRef& h : c.incident[n]) {  // the knot's body, as the tightening reads it
+    const RopeEdge& e = c.graph.edges[h.edge];
+    const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);
+    const TriangleTree::Closest at = c.tree->closest_point(p);
+    const double dp = std::sqrt(at.squared_distance);
+    if (dp <= contact) knot.body_normals.push_back(dp > 1e-12 ? Vec3((p - at.point) / dp) : face_normal(c.surface, at.face));
+  }
+  return knot;
+}
+
 // Knots: tensions exist, each at least the file's tension_ratio of the largest at that knot
 // (1: one tension, the paper's eq. 11), whose pull the surface can take — only a push outwards
 // and friction within μ — or that cancel off the surface. Interior polyline points off the
@@ -265,30 +293,11 @@ void check_balance(Context& c) {
     c.skip("balance", "the net is not tightened yet");
     return;
   }
-  // The tightening's own model (docs/method/tighten.md): rope clearance r, Coulomb friction μ
-  // where the rope touches, knots judged over their size.
-  const double contact = std::max(c.opt.on_surface_unit, c.result.clearance_unit + 1e-3);
-  const double mu = c.result.friction, reach = c.result.knot_size_unit > 0 ? c.result.knot_size_unit : 1e-9;
+  const double contact = written_contact(c), mu = c.result.friction;
   double worst = 0;
   int worst_knot = -1;
-  const double touch = c.result.min_edge_length_unit * kTouchBand;
   for (int n = 0; n < c.graph.num_nodes(); ++n) {
-    KnotForces knot;
-    for (const HalfEdgeRef& h : c.incident[n]) {
-      knot.directions.push_back(halfedge_direction(c.graph, h, reach));
-      if (polyline_length(c.graph.edges[h.edge].polyline) <= touch) knot.touching.push_back(knot.directions.back());
-    }
-    const TriangleTree::Closest cl = c.tree->closest_point(c.graph.nodes[n]);
-    const double d = std::sqrt(cl.squared_distance);
-    knot.normal = d > 1e-12 ? Vec3((c.graph.nodes[n] - cl.point) / d) : face_normal(c.surface, cl.face);
-    knot.in_contact = d <= contact + kKnotThicknessRadii * c.result.clearance_unit;  // as knot_forces reads it
-    for (const HalfEdgeRef& h : c.incident[n]) {  // the knot's body, as the tightening reads it
-      const RopeEdge& e = c.graph.edges[h.edge];
-      const Vec3 p = point_at_arc_length(h.end == 0 ? e.polyline : reversed(e.polyline), 0.5 * reach);
-      const TriangleTree::Closest at = c.tree->closest_point(p);
-      const double dp = std::sqrt(at.squared_distance);
-      if (dp <= contact) knot.body_normals.push_back(dp > 1e-12 ? Vec3((p - at.point) / dp) : face_normal(c.surface, at.face));
-    }
+    const KnotForces knot = written_knot_forces(c, n);
     const double residual = tied_balance(knot, mu, c.result.tension_ratio).residual;
     if (residual > worst) {
       worst = residual;
@@ -308,6 +317,34 @@ void check_balance(Context& c) {
   else if (bent > 0)
     c.fail("balance", std::to_string(bent) + " polyline points bend in mid-air");
   else c.pass("balance", "every knot in balance (max residual " + num(worst) + ")");
+}
+
+// The tight net at one tension (paper eq. 11, issue rule): every knot's four ropes at the same
+// tension balance, frictionlessly or held by friction with at most kOneTensionFrictionShare of
+// the file's μ — whatever tension ratio the file was tightened at.
+void check_one_tension(Context& c) {
+  if (!c.result.completed_stage("tighten")) {
+    c.skip("one_tension", "the net is not tightened yet");
+    return;
+  }
+  const double mu = kOneTensionFrictionShare * c.result.friction;
+  double worst = 0, worst_frictionless = 0;
+  int worst_knot = -1, sliding = 0;
+  for (int n = 0; n < c.graph.num_nodes(); ++n) {
+    const OneTensionBalance b = one_tension_balance(written_knot_forces(c, n), mu);
+    worst_frictionless = std::max(worst_frictionless, b.frictionless);
+    if (b.friction_held > c.opt.balance_tol) ++sliding;
+    if (b.friction_held > worst) {
+      worst = b.friction_held;
+      worst_knot = n;
+    }
+  }
+  if (sliding > 0)
+    c.fail("one_tension", std::to_string(sliding) + " of " + std::to_string(c.graph.num_nodes()) +
+                              " knots would slide at one tension (the most knot " + std::to_string(worst_knot) +
+                              ", residual " + num(worst) + " with friction " + num(mu) + ")");
+  else c.pass("one_tension", "every knot holds at one tension (max residual " + num(worst) + " held by friction " +
+                                 num(mu) + ", " + num(worst_frictionless) + " frictionless)");
 }
 
 void check_hoist(Context& c) {
@@ -429,6 +466,7 @@ ValidationReport validate_result(const LoadedResult& result, const ValidationOpt
   check_rotation(c);
   check_circuit(c);
   check_penetration(c);
+  check_one_tension(c);
   check_balance(c);
   check_hoist(c);
   return c.report;

@@ -148,4 +148,8 @@ double tension_evenness(const KnotForces& k, double friction, double tol) {
   return -1.0;
 }
 
+OneTensionBalance one_tension_balance(const KnotForces& knot, double friction) {
+  return {tied_balance(knot, 0, 1).residual, tied_balance(knot, friction, 1).residual};
+}
+
 }  // namespace ropenet

@@ -466,7 +466,10 @@ class KnotRelaxer {
 
 void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGraph& net, const TightenOptions& opt,
              TightenStats& st) {
-  st.max_residual = st.mean_residual = st.max_bend_off_surface = st.max_equal_tension_residual = 0;
+  st.max_residual = st.mean_residual = st.max_bend_off_surface = 0;
+  st.max_one_tension_frictionless = st.max_one_tension_friction_held = 0;
+  st.sliding_knots = 0;
+  st.one_tension.clear();
   st.min_evenness = 1;
   st.mean_evenness = 0;
   for (int k = 0; k < net.num_nodes(); ++k) {
@@ -474,7 +477,11 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
     const double r = tied_balance(f, opt.friction, opt.tension_ratio).residual;
     st.max_residual = std::max(st.max_residual, r);
     st.mean_residual += r / net.num_nodes();
-    st.max_equal_tension_residual = std::max(st.max_equal_tension_residual, tied_balance(f, opt.friction, 1).residual);
+    const OneTensionBalance one = one_tension_balance(f, kOneTensionFrictionShare * opt.friction);
+    st.one_tension.push_back(one);
+    st.max_one_tension_frictionless = std::max(st.max_one_tension_frictionless, one.frictionless);
+    st.max_one_tension_friction_held = std::max(st.max_one_tension_friction_held, one.friction_held);
+    if (one.friction_held > opt.residual_tol) ++st.sliding_knots;
     const double even = tension_evenness(f, opt.friction, opt.residual_tol);
     st.min_evenness = std::min(st.min_evenness, even);
     st.mean_evenness += even / net.num_nodes();
@@ -572,6 +579,7 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.blocked_edges = relax.blocked_edges();
   measure(dist, relax, result.graph, opt, st);
   st.converged = st.max_residual <= opt.residual_tol;
+  st.holds_at_one_tension = st.sliding_knots == 0;
   for (int k = 0; k < knots; ++k) {
     const bool kept = relax.layout_kept(k);
     if (!kept) st.layout_kept = false;
@@ -582,6 +590,7 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   std::sort(st.unsettled_knots.begin(), st.unsettled_knots.end());
   st.unsettled_knots.erase(std::unique(st.unsettled_knots.begin(), st.unsettled_knots.end()), st.unsettled_knots.end());
   st.friction = opt.friction;
+  st.residual_tol = opt.residual_tol;
   st.tension_ratio = opt.tension_ratio;
   st.knot_size = relax.knot_size();
   st.min_edge_length = relax.min_edge();

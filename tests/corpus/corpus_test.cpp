@@ -93,12 +93,14 @@ class Corpus : public ::testing::TestWithParam<Model> {
   }
   const LoadedResult& result() const { return *run_.result; }
   const json& doc() const { return run_.doc; }
+  bool holds_at_one_tension() const { return doc().at("tightening").at("one_tension").at("holds").get<bool>(); }
   ModelRun run_;
 };
 
-// The exit-code contract (docs/cli.md): 0 with a safe plan, or 5 with the net written and its
-// plan marked invalid; either way the run goes on to the rope's guide. Every corpus object gets
-// a net (4 would be a failure to build one), and no run crashes or times out.
+// The exit-code contract (docs/cli.md): 0 with a safe plan on a net that holds at one tension,
+// or 5 with the net written and marked not safe to lift; either way the run goes on to the
+// rope's guide. Every corpus object gets a net (4 would be a failure to build one), and no run
+// crashes or times out.
 TEST_P(Corpus, ExitsZeroWithASafePlanOrFiveWithTheNetWritten) {
   const int code = run_.record.exit_code;
   ASSERT_TRUE(code == 0 || code == 5) << "exit " << code << ": " << run_.record.message;
@@ -109,7 +111,7 @@ TEST_P(Corpus, ExitsZeroWithASafePlanOrFiveWithTheNetWritten) {
   EXPECT_EQ(result().format, kFormatName);
   ASSERT_TRUE(result().hoist.has_value()) << "the hoist stage ran";
   EXPECT_TRUE(result().completed_stage("hoist"));
-  EXPECT_EQ(result().hoist->valid, code == 0);
+  EXPECT_EQ(result().hoist->valid && holds_at_one_tension(), code == 0);
   EXPECT_TRUE(result().completed_stage("assembly"));
   EXPECT_TRUE(result().has_circuit);
   EXPECT_TRUE(fs::exists(dir + "/assembly.md"));
@@ -356,12 +358,14 @@ TEST_P(Corpus, AHoistPlanMeetsTheRiggingRulesAndCarriesTheWeight) {
   }
 }
 
-// `ropenet validate` on the folder: every check passes, but for the plan of a run that exited 5
-// (no plan keeps every rope under its limit), which it fails.
+// `ropenet validate` on the folder: every check passes, but for the plan of a run whose plan is
+// marked invalid, and the one-tension rule where the run says the net would slide, which it
+// fails (recomputed from the written net, it agrees with the run's verdict).
 TEST_P(Corpus, ValidateAcceptsTheResult) {
   const ValidationReport report = validate_result(result());
   for (const ValidationCheck& c : report.checks) {
-    if (c.name == "hoist") EXPECT_EQ(c.status == Status::kPass, run_.record.exit_code == 0) << c.detail;
+    if (c.name == "hoist") EXPECT_EQ(c.status == Status::kPass, result().hoist->valid) << c.detail;
+    else if (c.name == "one_tension") EXPECT_EQ(c.status == Status::kPass, holds_at_one_tension()) << c.detail;
     else if (c.name == "circuit" || c.name == "turns") EXPECT_NE(c.status, Status::kFail) << c.name << ": " << c.detail;
     else EXPECT_EQ(c.status, Status::kPass) << c.name << ": " << c.detail;
   }

@@ -123,7 +123,12 @@ let scratch = null;
 if (!pagePath) {
   if (!ropenet) throw new Error('give --ropenet BINARY (to run the demo) or --page REPORT.html');
   scratch = mkdtempSync(join(tmpdir(), 'ropenet-report-'));
-  execFileSync(ropenet, ['demo', '-q', '-o', join(scratch, 'demo')], { stdio: 'inherit', timeout: 60000 });
+  // Exit 5 is a written result marked not safe to lift (docs/cli.md): its page is drawn too.
+  try {
+    execFileSync(ropenet, ['demo', '-q', '-o', join(scratch, 'demo')], { stdio: 'inherit', timeout: 60000 });
+  } catch (e) {
+    if (e.status !== 5) throw e;
+  }
   pagePath = join(scratch, 'demo', 'report.html');
 }
 check(existsSync(pagePath), `the page exists (${pagePath})`);

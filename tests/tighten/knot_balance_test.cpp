@@ -57,6 +57,44 @@ TEST(KnotBalance, FrictionHoldsASidewaysPullWithinMuTimesThePush) {
   EXPECT_EQ(tied_balance(knot, 1.01 * sideways / push, 1).residual, 0.0);
 }
 
+// One tension (eq. 11): four equal pulls cancel only in opposite pairs (a rhombus), so a
+// straight crossing at any angle balances frictionlessly and a kinked one does not.
+TEST(KnotBalance, AtOneTensionOnlyStraightCrossingsBalanceWithoutFriction) {
+  for (double angle : {30.0, 60.0, 90.0}) {
+    const OneTensionBalance straight = one_tension_balance(on_plane({flat(0), flat(angle), flat(180), flat(180 + angle)}), 0);
+    EXPECT_NEAR(straight.frictionless, 0, 1e-12) << angle;
+    EXPECT_NEAR(straight.friction_held, 0, 1e-12) << angle;
+  }
+  // One rope kinked by 10°: the pull left is 2 sin(5°) of the tension, on the surface or not.
+  const OneTensionBalance kinked = one_tension_balance(on_plane({flat(0), flat(90), flat(190), flat(270)}), 0.3);
+  EXPECT_NEAR(kinked.frictionless, 2 * std::sin(5 * M_PI / 180), 1e-9);
+  EXPECT_NEAR(kinked.friction_held, kinked.frictionless, 1e-9);  // ropes flat on the surface press nothing on
+}
+
+// A knot whose ropes all pull into one half-plane (an angular gap of π or more) has a pull
+// along the surface that no push can take, and nothing presses it on for friction to hold.
+TEST(KnotBalance, AKnotWhoseRopesAllPullOneWayNeverHoldsAtOneTension) {
+  const KnotForces one_sided = on_plane({flat(10), flat(60), flat(120), flat(170)});
+  const Vec3 pull = flat(10) + flat(60) + flat(120) + flat(170);
+  const OneTensionBalance b = one_tension_balance(one_sided, 2.0);
+  EXPECT_NEAR(b.frictionless, pull.norm(), 1e-9);
+  EXPECT_NEAR(b.friction_held, pull.norm(), 1e-9);
+}
+
+// Ropes bent down round the knot press it on with N = −Σ uᵢ · n; a sideways pull T is held by
+// friction μ exactly when T ≤ μ N, and what is left is T − μ N.
+TEST(KnotBalance, AtOneTensionFrictionHoldsAKinkUpToMuTimesThePress) {
+  const double down = -0.2;
+  std::vector<Vec3> d = {Vec3(1, 0, down), Vec3(-1, 0.15, down), Vec3(0, 1, down), Vec3(0, -1, down)};
+  for (Vec3& v : d) v.normalize();
+  const Vec3 f = d[0] + d[1] + d[2] + d[3];
+  const double sideways = std::hypot(f.x(), f.y()), press = -f.z();
+  const KnotForces knot = on_plane(d);
+  EXPECT_NEAR(one_tension_balance(knot, 0).frictionless, sideways, 1e-9);
+  EXPECT_NEAR(one_tension_balance(knot, 0.5 * sideways / press).friction_held, 0.5 * sideways, 1e-9);
+  EXPECT_EQ(one_tension_balance(knot, 1.01 * sideways / press).friction_held, 0.0);
+}
+
 TEST(KnotBalance, OffTheSurfaceTheTensionsMustCancel) {
   KnotForces knot = on_plane({flat(0), flat(90), flat(180), flat(270)});
   knot.directions[1] = Vec3(0, 0.6, 0.8);

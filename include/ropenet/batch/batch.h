@@ -25,7 +25,7 @@ std::vector<BatchModel> batch_models(const std::vector<std::string>& paths);
 struct ModelRecord {
   std::string name, input;
   int exit_code = -1;                 ///< the run's exit code; -1 when it crashed or timed out
-  std::string status;                 ///< ok · no safe plan · no net · bad input · usage · crashed · timed out
+  std::string status;                 ///< ok · not safe to lift · no net · bad input · usage · crashed · timed out
   std::string message;                ///< the run's error line, or the signal that ended it
   bool valid = false;                 ///< written, `validate` passes and the hoist plan is safe
   std::map<std::string, double> numbers;      ///< facts from the run's JSON log

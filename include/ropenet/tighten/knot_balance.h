@@ -39,6 +39,23 @@ Vec3 without_touching_push(Vec3 f, const std::vector<Vec3>& touching);
 /// cyclic coordinate descent).
 TiedBalance tied_balance(const KnotForces& knot, double friction, double ratio);
 
+/// A tight net tied from one rope carries one tension (paper eq. 11): the knot's four ropes
+/// pull at the same tension. `frictionless`: what is left that no push of the surface can take;
+/// `friction_held`: what is left once friction takes its share too, at `friction` (the rule
+/// asks for at most kOneTensionFrictionShare of the real μ). Both in units of the tension. On
+/// a frictionless surface a knot balances only where its ropes pass straight through it in
+/// opposite pairs (four equal pulls that sum to nothing make a rhombus).
+struct OneTensionBalance {
+  double frictionless = 0;
+  double friction_held = 0;
+};
+OneTensionBalance one_tension_balance(const KnotForces& knot, double friction);
+
+/// A knot of a tight net holds at one tension when its friction-held residual, with at most
+/// this share of the rope-on-object friction coefficient, is within the balance tolerance: the
+/// margin against a rope or a surface slipperier than the coefficient given.
+constexpr double kOneTensionFrictionShare = 0.5;
+
 /// The largest ratio in [0, 1] at which the knot balances within `tol`, scanned down in steps
 /// of 0.05 and refined by bisection (−1 if none balances):
 /// 1 means its ropes could share one tension, as a rope sliding through the knot would.

@@ -58,7 +58,13 @@ struct TightenStats {
   int restored_knots = 0;      ///< knots whose ropes left their order and were moved till they kept it
   int blocked_edges = 0;      ///< edge shortenings stopped because every step crossed the object
   double max_residual = 0;    ///< largest knot residual at the end (tied, at tension_ratio)
-  double max_equal_tension_residual = 0;  ///< the same with one tension (paper eq. 11)
+  /// One tension (paper eq. 11), the rule a tight net is judged by (knot_balance.h): per knot,
+  /// the residuals at one tension without friction and held by kOneTensionFrictionShare × μ.
+  std::vector<OneTensionBalance> one_tension;
+  double max_one_tension_frictionless = 0;
+  double max_one_tension_friction_held = 0;
+  int sliding_knots = 0;       ///< knots whose friction-held residual at one tension is over residual_tol
+  bool holds_at_one_tension = false;  ///< none slides
   double min_evenness = 0;    ///< smallest tension_evenness over the knots (1: one tension)
   double mean_evenness = 0;
   double tension_ratio = 0;   ///< as used
@@ -67,6 +73,7 @@ struct TightenStats {
   int straightened_points = 0;  ///< points left bending in mid-air, straightened at the end
   int bent_points = 0;        ///< points not in contact that turn by more than kStraightTol
   double friction = 0;        ///< as used
+  double residual_tol = 0;    ///< as used
   double knot_size = 0;       ///< as used (unit frame)
   double min_edge_length = 0; ///< as used (unit frame)
   int touching_edges = 0;     ///< edges whose knots touch (length ≤ kTouchBand × min_edge_length)
