@@ -8,6 +8,7 @@
 #include <complex>
 #include <queue>
 
+#include "ropenet/core/errors.h"
 #include "ropenet/field/geodesic_distance.h"
 
 namespace ropenet {
@@ -175,7 +176,20 @@ std::vector<Complex> solve_power_field(int nf, const std::vector<DualEdge>& edge
   Eigen::SparseMatrix<double> A(2 * n, 2 * n);
   A.setFromTriplets(trip.begin(), trip.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("cross field: the system is singular");
+  if (solver.info() != Eigen::Success) {
+    // A part of the surface that no key loop reaches and whose connection has no holonomy (a
+    // separate shell of a model in several parts, say) leaves the system singular: any
+    // parallel field costs nothing there. A tie to zero, a billionth of the heaviest weight,
+    // makes it definite without moving the other parts' solution; the smoothing below then
+    // gives such a part a smooth field of its own.
+    double heaviest = 1e-12;
+    for (double w : edge_weight) heaviest = std::max(heaviest, w);
+    for (double w : align_weight) heaviest = std::max(heaviest, w);
+    for (int i = 0; i < 2 * n; ++i) trip.emplace_back(i, i, 1e-9 * heaviest);
+    A.setFromTriplets(trip.begin(), trip.end());
+    solver.compute(A);
+  }
+  if (solver.info() != Eigen::Success) throw NoNetError("cross field: the system cannot be solved on this surface");
   const Eigen::VectorXd x = solver.solve(rhs);
   for (int f = 0; f < nf; ++f)
     if (unknown[f] >= 0) z[f] = Complex(x[2 * unknown[f]], x[2 * unknown[f] + 1]);

@@ -39,4 +39,11 @@ KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& opt
   return key_loops_from_sdf(mesh, compute_sdf(mesh, options.sdf), options);
 }
 
+KeyLoopsResult fallback_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options) {
+  const MeshAdjacency adj(mesh);
+  KeyLoopsResult result;
+  loops_detail::add_fallback_loops(mesh, adj, options, result.loops, result.notes);
+  return result;
+}
+
 }  // namespace ropenet

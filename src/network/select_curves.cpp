@@ -229,12 +229,14 @@ Polyline loop_piece(const SurfaceCurve& c, const std::vector<double>& arc, doubl
 // indices) whose ropes leave that knot, for the selection to choose again without them.
 class AmbiguousKnotError : public NoNetError {
  public:
-  AmbiguousKnotError(const std::string& message, std::vector<int> curves)
-      : NoNetError(message), curves_(std::move(curves)) {}
+  AmbiguousKnotError(const std::string& message, std::vector<int> curves, std::vector<int> loops)
+      : NoNetError(message), curves_(std::move(curves)), loops_(std::move(loops)) {}
   const std::vector<int>& curves() const { return curves_; }
+  /// The key loops whose ropes leave that knot (two loops touching there), where no curve does.
+  const std::vector<int>& loops() const { return loops_; }
 
  private:
-  std::vector<int> curves_;
+  std::vector<int> curves_, loops_;
 };
 
 class GraphBuilder {
@@ -299,6 +301,7 @@ class GraphBuilder {
         e.ends = {a.knot, b.knot};
         e.polyline = loop_piece(c, arc, a.at, b.at, graph_.nodes[a.knot], graph_.nodes[b.knot]);
         e.kind = kind;
+        loop_of_edge_[graph_.num_edges()] = static_cast<int>(l);
         graph_.edges.push_back(std::move(e));
       }
     }
@@ -405,11 +408,15 @@ class GraphBuilder {
                    std::to_string(d.x()).substr(0, 5) + "," + std::to_string(d.y()).substr(0, 5) + "," +
                    std::to_string(d.z()).substr(0, 5) + ")";
         }
-        std::vector<int> curves;
-        for (const HalfEdgeRef& h : incident[n])
+        std::vector<int> curves, loops;
+        for (const HalfEdgeRef& h : incident[n]) {
           if (curve_of_edge_.count(h.edge)) curves.push_back(curve_of_edge_.at(h.edge));
+          if (loop_of_edge_.count(h.edge)) loops.push_back(loop_of_edge_.at(h.edge));
+        }
+        std::sort(loops.begin(), loops.end());
+        loops.erase(std::unique(loops.begin(), loops.end()), loops.end());
         throw AmbiguousKnotError("two rope edges leave knot " + std::to_string(n) + " in the same direction:" + kinds,
-                                 curves);
+                                 curves, loops);
       }
       graph_.rotation.push_back(*rot);
     }
@@ -424,6 +431,7 @@ class GraphBuilder {
   std::vector<int> node_knot_;
   std::vector<std::vector<KnotOnCurve>> on_loop_;
   std::map<int, int> curve_of_edge_;  // assistant edges: the trace index of their curve
+  std::map<int, int> loop_of_edge_;   // key-loop edges: their loop
   RopeGraph graph_;
 };
 
@@ -446,16 +454,22 @@ struct SelectionFailure {
   std::vector<int> drop;  // loops to leave out (empty: nothing to try)
 };
 
-// Solves the program with the relaxation ladder and connectivity cuts; the chosen curves.
-std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
-                                  const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
-                                  SelectStats& st, SelectionFailure& failure) {
-  const std::vector<std::pair<std::string, void (*)(Relax&)>> ladder = {
+// The relaxations, in the order they are tried (docs/method/network.md).
+const std::vector<std::pair<std::string, void (*)(Relax&)>>& relaxation_ladder() {
+  static const std::vector<std::pair<std::string, void (*)(Relax&)>> ladder = {
       {"allowed curves whose port chord cuts across its loop", [](Relax& r) { r.wrong_side_chords = true; }},
       {"dropped the angle constraints (8)", [](Relax& r) { r.angles = false; }},
       {"dropped the clustering constraints (9)", [](Relax& r) { r.clusters = false; }},
       {"allowed ending loops with 2 curves (k1 = 1)", [](Relax& r) { r.k1 = 1; }},
   };
+  return ladder;
+}
+
+// Solves the program with the relaxation ladder and connectivity cuts; the chosen curves.
+std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
+                                  const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
+                                  SelectStats& st, SelectionFailure& failure) {
+  const auto& ladder = relaxation_ladder();
   const int nl = static_cast<int>(net.active.size());
   std::vector<std::vector<int>> cuts;
   std::vector<char> chosen(net.candidates.size(), 0);
@@ -532,6 +546,17 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   Relax relax;
   relax.k1 = opt.k1;
   size_t next_relaxation = 0;
+  // A net chosen again with fewer curves cannot need less than the net before it: its
+  // relaxations and the loops it had to leave out stand, and are not tried again.
+  for (; next_relaxation < std::min<size_t>(opt.relaxations_done, relaxation_ladder().size()); ++next_relaxation) {
+    relaxation_ladder()[next_relaxation].second(relax);
+    st.relaxations.push_back(relaxation_ladder()[next_relaxation].first + " (as the net chosen before)");
+  }
+  for (int l : opt.dropped_loops)
+    if (l >= 0 && l < nl && active[l] && std::count(active.begin(), active.end(), 1) > 1) {
+      active[l] = 0;
+      st.relaxations.push_back("left out key loop " + std::to_string(l) + " (as the net chosen before)");
+    }
   // Relaxations in order (docs/method/network.md); as a last resort a loop that cannot take
   // part is left out of the net, and the program is built again without it.
   for (;;) {
@@ -572,6 +597,15 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
     try {
       result.graph = builder.build();
     } catch (const AmbiguousKnotError& e) {
+      // Two key loops touching at a knot (no curve there to leave out): leave the later loop
+      // out and choose again, as for a loop that cannot take part.
+      if (e.curves().empty() && !e.loops().empty() && std::count(active.begin(), active.end(), 1) > 1) {
+        active[e.loops().back()] = 0;
+        const std::string what = e.what();
+        st.relaxations.push_back("left out key loop " + std::to_string(e.loops().back()) + " (" +
+                                 what.substr(0, what.find(':')) + ")");
+        continue;
+      }
       // A curve that runs along another rope from a knot: choose again without the curves
       // there (a few times at most), rather than give up the net.
       if (e.curves().empty() || ++ambiguous_knots > kMaxAmbiguousKnots) throw;
@@ -601,6 +635,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   }
   for (int l = 0; l < nl; ++l) st.loops_left_out += !active[l];
   result.active_loops = active;
+  result.relaxations_done = static_cast<int>(next_relaxation);
   if (result.graph.num_nodes() == 0) throw NoNetError("the selected net has no knot");
   if (connected_components(result.graph) != 1) throw NoNetError("internal: the rope graph is not connected");
   st.length_unit = result.graph.total_length();

@@ -70,13 +70,25 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
     case Proposal::Kind::kLeaveOut:
       next.excluded_curves.insert(next.excluded_curves.end(), p.leave_out_curves.begin(), p.leave_out_curves.end());
       next.excluded_loops.insert(next.excluded_loops.end(), p.leave_out_loops.begin(), p.leave_out_loops.end());
+      if (current.selection) {  // what its selection needed stands (select_curves.h)
+        next.relaxations_done = current.selection->relaxations_done;
+        for (size_t l = 0; l < current.selection->active_loops.size(); ++l)
+          if (!current.selection->active_loops[l] &&
+              std::find(next.excluded_loops.begin(), next.excluded_loops.end(), static_cast<int>(l)) == next.excluded_loops.end())
+            next.dropped_loops.push_back(static_cast<int>(l));
+      }
       ++next.reselections;
       break;
     case Proposal::Kind::kRemakeAround:
-      next.loops.loops.insert(next.loops.loops.end(), p.add_loops.begin(), p.add_loops.end());
+      if (p.replace_loops) {
+        next.loops.loops = p.add_loops;
+        next.excluded_loops.clear();  // indices into the loops before
+      } else {
+        next.loops.loops.insert(next.loops.loops.end(), p.add_loops.begin(), p.add_loops.end());
+      }
       next.excluded_curves.clear();  // indices into the curves traced before
       next.reselections = 0;
-      ++next.reinforcement_rounds;
+      if (!p.replace_loops) ++next.reinforcement_rounds;
       break;
     case Proposal::Kind::kTieIn: {  // tightened again as tied: the selection stands, with the loops in it
       next.selection = current.selection;

@@ -120,6 +120,9 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     if (current.tightened && !current.unwritable.empty()) {
       propose_leave_outs(current);
       exhausted_ = true;
+    } else if (!current.failure.empty() && !current.tightened && !sections_tried_) {
+      propose_sections(current);
+      sections_tried_ = true;
     } else if (current.hoist && !current.hoist->plan.valid) {
       propose_reinforcement(current, notes);
       exhausted_ = reinforce_step_ >= 3;
@@ -229,10 +232,31 @@ void NetRepair::propose_reinforcement(const NetState& current, std::vector<std::
   }
 }
 
+// Key loops that gave no net at all: the fallback loops alone, from the cross field on.
+void NetRepair::propose_sections(const NetState& current) {
+  if (!scene_.surface) return;
+  KeyLoopsResult sections = fallback_key_loops(*scene_.surface);
+  if (sections.loops.empty()) return;
+  bool same = sections.loops.size() == current.loops.loops.size();
+  for (const KeyLoop& l : current.loops.loops) same = same && l.source == LoopSource::kFallback;
+  if (same) return;  // these are the loops it had
+  Proposal p;
+  p.kind = Proposal::Kind::kRemakeAround;
+  p.replace_loops = true;
+  p.answers = Stage::kSelect;
+  p.add_loops = std::move(sections.loops);
+  p.reason = current.failure;
+  p.text = "make the net again around " + std::to_string(p.add_loops.size()) +
+           " fallback loops (cross-sections around the principal axes) instead of the key loops";
+  queue_.push_back(std::move(p));
+}
+
 bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds) {
   bool keep = false;
   if (proposal.kind == Proposal::Kind::kLeaveOut)
     keep = tried.selection.has_value() && tried.failure.empty();  // a net chosen again goes on being repaired
+  else if (!current.failure.empty())
+    keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none
   else
     keep = tried.hoist && current.hoist && plans_better(*tried.hoist, *current.hoist);
   Attempt a;

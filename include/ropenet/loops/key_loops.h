@@ -23,6 +23,12 @@ struct KeyLoopsResult {
 
 /// SDF, segmentation, loop extraction and fallback loops.
 KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options = {});
+
+/// The fallback rules alone, as for an object the segmentation gives no loop: cross-sections
+/// around the principal axes (at waists, else through the centroid), then the loops the other
+/// rules add (docs/method/loops.md). The repair makes a net around these where the key loops
+/// gave none.
+KeyLoopsResult fallback_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options = {});
 /// The same from an SDF already computed (only the clustering or the loop rules change).
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options = {});

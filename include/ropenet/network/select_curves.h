@@ -39,6 +39,11 @@ struct SelectOptions {
   /// Key loops (indices) left out of the net from the start: one of two crossing at a knot of
   /// an earlier net that no choice of curves settles (pipeline, "A net chosen again").
   std::vector<int> excluded_loops;
+  /// A net chosen again: how many rungs of the relaxation ladder the net before it needed, and
+  /// the key loops it had to leave out. Fewer curves cannot need less, so they stand from the
+  /// start and are not tried again.
+  int relaxations_done = 0;
+  std::vector<int> dropped_loops;
 };
 
 struct SelectStats {
@@ -75,6 +80,7 @@ struct SelectResult {
   RopeGraph graph;                 ///< unit frame; rotation filled, circuit empty
   std::vector<int> selected;       ///< indices into the trace result's curves
   std::vector<char> active_loops;  ///< per key loop: part of the net (0: left out)
+  int relaxations_done = 0;        ///< rungs of the relaxation ladder this net needed
   SelectStats stats;
 };
 

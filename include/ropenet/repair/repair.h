@@ -39,6 +39,10 @@ struct NetState {
   TraceResult curves;                 ///< traced in that field
   std::vector<int> excluded_curves;   ///< trace indices left out of the selection
   std::vector<int> excluded_loops;    ///< key-loop indices left out of the selection
+  /// Carried from the net this one is chosen again from (SelectOptions): the relaxations and
+  /// the loops its selection needed, not tried again.
+  int relaxations_done = 0;
+  std::vector<int> dropped_loops;
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
@@ -64,6 +68,7 @@ struct Proposal {
   std::vector<int> leave_out_curves;  ///< kLeaveOut: added to the curves left out
   std::vector<int> leave_out_loops;   ///< kLeaveOut: added to the key loops left out
   std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops
+  bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
   std::string reason;                 ///< what is wrong with the current net
   std::string text;                   ///< what the try changes, for a person
   Stage first_stage() const;
@@ -91,6 +96,9 @@ struct NetRepairScene {
 /// - a tightened net that does not settle: leave out the assistant curves through its unsettled
 ///   knots (all together, else each of the first three alone); when the net chosen again fails
 ///   as the one before, leave out one key loop crossing at such a knot instead;
+/// - no net at all (a stage could not make its part from these key loops: the selection
+///   infeasible, no room for a cap, two loops touching): once, the net made again around the
+///   fallback loops alone (cross-sections around the principal axes), kept if it gives a net;
 /// - a plan that is not safe: reinforcement loops (paper §5.2) through the overloaded edges
 ///   at half, a third and two thirds of their length — or, where no anchor pair holds the net,
 ///   one loop over the top — each made into the net again and tied into the net as it stands,
@@ -111,6 +119,7 @@ class NetRepair {
  private:
   void propose_leave_outs(const NetState& current);
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
+  void propose_sections(const NetState& current);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
@@ -120,6 +129,7 @@ class NetRepair {
   std::optional<TightenStats> before_;  ///< the failure of the net chosen before this one
   bool leaving_out_loops_ = false;      ///< the queue leaves out key loops (the net came back the same)
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
+  bool sections_tried_ = false;         ///< the net was made around the fallback loops once
 };
 
 /// Whether a net's plan is better than another's: safe, or holding where the other does not,
