@@ -7,6 +7,8 @@
 #include "ropenet/core/rng.h"
 #include "ropenet/field/cross_field.h"
 #include "ropenet/field/geodesic_distance.h"
+#include "ropenet/intake/shapes.h"
+#include "ropenet/loops/key_loop.h"
 #include "ropenet/pipeline.h"
 
 namespace ropenet {
@@ -81,6 +83,34 @@ TEST(CrossField, LoopTangentIsAFieldDirectionOnLoopFaces) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+// A model in several parts: a box no key loop reaches has a flat cross-field connection (its
+// corners turn a cross by quarter turns), so its part of the system is singular. The field
+// is still made, unit and in-plane on every face, and the looped part keeps its alignment.
+TEST(CrossField, APartNoLoopReachesStillGetsAField) {
+  const TriMesh box = make_shape("cube");
+  TriMesh two;
+  two.V.resize(2 * box.num_vertices(), 3);
+  two.F.resize(2 * box.num_faces(), 3);
+  for (int part = 0; part < 2; ++part) {
+    for (int v = 0; v < box.num_vertices(); ++v)
+      two.V.row(part * box.num_vertices() + v) = box.V.row(v) + Eigen::RowVector3d(part * 10.0, 0, 0);
+    for (int f = 0; f < box.num_faces(); ++f)
+      two.F.row(part * box.num_faces() + f) = box.F.row(f).array() + part * box.num_vertices();
+  }
+  const MeshAdjacency adj(two);
+  const Vec3 centre = 0.5 * (box.V.colwise().minCoeff() + box.V.colwise().maxCoeff()).transpose();
+  std::vector<KeyLoop> loops;
+  for (SurfaceCurve& c : plane_sections(two, adj, Vec3::UnitZ(), centre.z()))
+    if (c.polyline().front().x() < 5) loops.push_back(make_key_loop(two, adj, std::move(c), LoopSource::kFallback));
+  ASSERT_EQ(loops.size(), 1u);
+  const CrossField field = compute_cross_field(two, loops);
+  ASSERT_EQ(field.direction.size(), static_cast<size_t>(two.num_faces()));
+  for (int f = 0; f < two.num_faces(); ++f) {
+    EXPECT_NEAR(field.direction[f].norm(), 1, 1e-9) << f;
+    EXPECT_NEAR(field.direction[f].dot(face_normal(two, f)), 0, 1e-9) << f;
+  }
 }
 
 TEST(GeodesicDistance, FromTheEquatorOfASphere) {

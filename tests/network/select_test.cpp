@@ -177,6 +177,40 @@ TEST(Select, SameInputSameGraph) {
   for (int e = 0; e < a.sel.graph.num_edges(); ++e) EXPECT_EQ(a.sel.graph.edges[e].polyline, b.sel.graph.edges[e].polyline);
 }
 
+// A net chosen again with curves left out cannot need fewer relaxations than the net before
+// it: given what that one needed, the same program is solved at once, to the same net.
+TEST(Select, ANetChosenAgainStartsFromTheRelaxationsItNeeded) {
+  const Selected first = select_on("shape:table");
+  ASSERT_GT(first.sel.relaxations_done, 0);
+  SelectOptions again;
+  again.relaxations_done = first.sel.relaxations_done;
+  for (size_t l = 0; l < first.sel.active_loops.size(); ++l)
+    if (!first.sel.active_loops[l]) again.dropped_loops.push_back(static_cast<int>(l));
+  const SelectResult second = select_rope_net(first.mesh, first.loops.loops, first.trace, again);
+  EXPECT_LT(second.stats.rounds, first.sel.stats.rounds);
+  EXPECT_EQ(second.selected, first.sel.selected);
+  EXPECT_EQ(second.active_loops, first.sel.active_loops);
+  ASSERT_EQ(second.graph.num_nodes(), first.sel.graph.num_nodes());
+  for (int n = 0; n < second.graph.num_nodes(); ++n) EXPECT_EQ(second.graph.nodes[n], first.sel.graph.nodes[n]);
+}
+
+// Two key loops that cross at a grazing angle leave a knot where two of its ropes leave in
+// one direction, and no assistant curve to leave out there: one loop is left out instead, and
+// the net is made of the others.
+TEST(Select, TwoKeyLoopsTouchingAtAKnotLeaveOneOut) {
+  const TriMesh mesh = compute_intake(load_input("shape:sphere")).surface;
+  const MeshAdjacency adj(mesh);
+  std::vector<KeyLoop> loops;
+  const double tilt = 2e-4;  // radians between the two planes through the centre: their ropes leave the knots within the 1e-3 at which a rotation can be read
+  for (const Vec3& n : {Vec3(0, 0, 1), Vec3(0, std::sin(tilt), std::cos(tilt)), Vec3(1, 0, 0), Vec3(0, 1, 0)})
+    for (SurfaceCurve& c : plane_sections(mesh, adj, n, 0)) loops.push_back(make_key_loop(mesh, adj, std::move(c), LoopSource::kFallback));
+  ASSERT_EQ(loops.size(), 4u);
+  const Selected s = select_on("shape:sphere", {}, &loops);
+  EXPECT_TRUE(relaxed(s.sel.stats, "in the same direction")) << s.sel.stats.relaxations.size();
+  EXPECT_TRUE(!s.sel.active_loops[0] || !s.sel.active_loops[1]);
+  for (int n = 0; n < s.sel.graph.num_nodes(); ++n) EXPECT_EQ(s.sel.graph.rotation[n].size(), 4u);
+}
+
 TEST(Select, K1K2SetTheDensityAtEndingLoops) {
   // Dumbbell: both neck loops end (the balls), so eq. (7) fixes how many bar curves join them.
   SelectOptions four, six;

@@ -3,6 +3,7 @@
 // the budget bounds it, and the plan comparison it keeps tries by.
 #include <gtest/gtest.h>
 
+#include "ropenet/intake/shapes.h"
 #include "ropenet/repair/repair.h"
 
 namespace ropenet {
@@ -112,6 +113,28 @@ TEST(Repair, TheBudgetBoundsEveryTry) {
     EXPECT_LE(tries, budget);
     EXPECT_EQ(static_cast<int>(repair.attempts().size()), tries);
   }
+}
+
+// Key loops from which no net can be made (the selection infeasible, say): the net is made
+// again, once, around the fallback cross-sections instead; that try is kept if it gives a net.
+TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {
+  const TriMesh capsule = make_shape("capsule");
+  NetRepair repair(NetRepairScene{&capsule, Vec3::Zero(), Vec3::UnitZ()}, options(10));
+  NetState none;
+  none.loops.loops.resize(1);  // one segmentation loop
+  none.failure = "curve selection is infeasible";
+  const std::optional<Proposal> p = repair.next(none);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->kind, Proposal::Kind::kRemakeAround);
+  EXPECT_TRUE(p->replace_loops);
+  EXPECT_EQ(p->first_stage(), Stage::kField);
+  ASSERT_FALSE(p->add_loops.empty());
+  for (const KeyLoop& l : p->add_loops) EXPECT_EQ(l.source, LoopSource::kFallback);
+  NetState made;
+  made.selection = SelectResult{};
+  EXPECT_TRUE(repair.judge(none, made, *p, 0.1));
+  NetState still_none = none;
+  EXPECT_FALSE(repair.next(still_none).has_value());  // not a second time
 }
 
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
