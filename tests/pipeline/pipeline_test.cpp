@@ -13,12 +13,13 @@
 namespace ropenet {
 namespace {
 
-// Writes `r` to a scratch folder and checks that validate accepts what was written.
+// Writes `r` to a scratch folder and checks that validate accepts what was written, but for
+// the one-tension rule where the run says its net would slide.
 void expect_written_result_valid(const RunResult& r, const std::string& name) {
   const std::string dir = testing::scratch_dir("pipeline") + "/" + name;
   write_result_folder(r, dir);
   const ValidationReport report = validate_result(load_result_folder(dir));
-  EXPECT_TRUE(report.ok()) << report.text();
+  testing::expect_valid_but_for_one_tension(report, !r.tightening || r.tightening->holds_at_one_tension);
 }
 
 TEST(Pipeline, StopAfterIntakeRunsOnlyIntake) {

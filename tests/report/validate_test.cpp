@@ -35,7 +35,7 @@ TEST(Validate, TwoGreatCirclesAreAValidNet) {
   const ValidationReport report = validate_written(testing::great_circle_result());
   EXPECT_TRUE(report.ok()) << report.text();
   for (const char* check : {"surface", "edges", "joined", "degree", "connected", "rotation",
-                            "circuit", "turns", "penetration", "balance"})
+                            "circuit", "turns", "penetration", "balance", "one_tension"})
     EXPECT_EQ(status_of(report, check), Status::kPass) << check << "\n" << report.text();
   EXPECT_EQ(status_of(report, "hoist"), Status::kSkip);
 }
@@ -134,8 +134,10 @@ TEST(Validate, KnotOutOfBalanceIsReported) {
   g.edges[3].polyline.back() = moved;
   const auto report = validate_written(r);
   EXPECT_EQ(status_of(report, "balance"), Status::kFail);
+  EXPECT_EQ(status_of(report, "one_tension"), Status::kFail);
   r.completed.pop_back();  // not tightened: balance is not asked for
   EXPECT_EQ(status_of(validate_written(r), "balance"), Status::kSkip);
+  EXPECT_EQ(status_of(validate_written(r), "one_tension"), Status::kSkip);
 }
 
 TEST(Validate, HoistPlanChecks) {

@@ -1,3 +1,4 @@
+#include <gtest/gtest.h>
 #include "support/test_support.h"
 
 #include <sys/wait.h>
@@ -57,6 +58,14 @@ CliRun run_cli(const std::string& args) {
   run.err = read_file(err);
   fs::remove_all(dir);
   return run;
+}
+
+void expect_valid_but_for_one_tension(const ValidationReport& report, bool holds) {
+  using Status = ValidationCheck::Status;
+  for (const ValidationCheck& c : report.checks) {
+    if (c.name == "one_tension") EXPECT_EQ(c.status == Status::kPass, holds) << c.detail;
+    else EXPECT_NE(c.status, Status::kFail) << c.name << ": " << c.detail;
+  }
 }
 
 }  // namespace ropenet::testing

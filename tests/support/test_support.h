@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "ropenet/report/validate.h"
+
 namespace ropenet::testing {
 
 /// Path of a file in ../shared/meshes (relative to the project root).
@@ -15,6 +17,10 @@ void write_file(const std::string& path, const std::string& bytes);
 std::string read_file(const std::string& path);
 /// Number of newline characters in `s`.
 int count_lines(const std::string& s);
+
+/// Every check of `report` passes (or is skipped) but the one-tension rule, which passes
+/// exactly when the run said its net holds at one tension (`holds`).
+void expect_valid_but_for_one_tension(const ValidationReport& report, bool holds);
 
 /// Result of running build/ropenet.
 struct CliRun {

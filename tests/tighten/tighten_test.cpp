@@ -245,12 +245,7 @@ TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   const std::string dir = testing::scratch_dir("tighten") + "/thin";
   write_result_folder(r, dir);
   // Every check passes but the one-tension rule, which agrees with the run's own verdict.
-  const ValidationReport report = validate_result(load_result_folder(dir));
-  for (const ValidationCheck& c : report.checks) {
-    using Status = ValidationCheck::Status;
-    if (c.name == "one_tension") EXPECT_EQ(c.status == Status::kPass, r.tightening->holds_at_one_tension) << c.detail;
-    else EXPECT_NE(c.status, Status::kFail) << c.name << ": " << c.detail;
-  }
+  testing::expect_valid_but_for_one_tension(validate_result(load_result_folder(dir)), r.tightening->holds_at_one_tension);
 }
 
 }  // namespace
