@@ -49,6 +49,13 @@ function readData() {
 // ---------------------------------------------------------------------------------------------
 // Numbers for people.
 
+// The tight net's verdict at one tension (ropenet.json tightening.one_tension).
+function oneTensionText(one) {
+  if (!one) return '\u2014';
+  if (one.holds) return `holds (worst knot ${fmt(one.max_friction_held)} of the tension)`;
+  return `${one.sliding_knots} of ${one.knots.length} knots would slide (worst ${fmt(one.max_friction_held)} of the tension)`;
+}
+
 function fmt(x, digits = 3) {
   if (x === null || x === undefined || !Number.isFinite(Number(x))) return '\u2014';
   const v = Number(x);
@@ -390,6 +397,8 @@ function fillPanel(model) {
     ['tightness', fmt(m.tightness), 'paper eq. (14): the largest over the sampled edges; 0 is taut'],
     ['deepest rope point inside', m.max_penetration_unit == null ? '\u2014' : `${fmt(m.max_penetration_unit)} (unit frame)`],
     ['knot balance residual', fmt(m.max_knot_residual)],
+    ['at one tension', oneTensionText(r.tightening?.one_tension),
+      'paper eq. (11): the four ropes of each knot at the tension of the one rope they are tied from, friction at half its coefficient'],
     ['mass', obj.mass_kg == null ? '\u2014' : `${fmt(obj.mass_kg)} kg`],
     ['size', `${fmt(model.size.x * model.metresPerUnit)} \u00d7 ${fmt(model.size.y * model.metresPerUnit)} \u00d7 ${fmt(model.size.z * model.metresPerUnit)} m`],
     ['surface', `${obj.surface_faces ?? '?'} triangles, ${REPAIR[r.input?.repair] ?? r.input?.repair ?? ''}`],
@@ -402,10 +411,12 @@ function fillPanel(model) {
   if (!hoist) {
     verdict.textContent = 'No hoisting plan: the run stopped before the hoist stage.';
   } else {
-    const ok = hoist.valid;
+    const slides = r.tightening?.one_tension && !r.tightening.one_tension.holds;
+    const ok = hoist.valid && !slides;
     verdict.textContent = ok ? 'Safe: every rope edge stays under the material\u2019s limit.'
-      : model.planHolds ? 'Not safe: the least-stressed plan that holds overloads some edges.'
-        : 'No plan holds: the net slips under every anchor pair tried.';
+      : !model.planHolds ? 'No plan holds: the net slips under every anchor pair tried.'
+        : !hoist.valid ? 'Not safe: the least-stressed plan that holds overloads some edges.'
+          : 'Not safe: pulled tight on its one rope, the net would slide on the object (see \u201cat one tension\u201d).';
     verdict.className = ok ? 'ok' : 'bad';
     const mat = hoist.material ?? {};
     plan.push(['rope', `${mat.name ?? '?'}, ${fmt((mat.diameter_m ?? 0) * 1000)} mm`]);
