@@ -29,3 +29,4 @@ for name in sorted(os.listdir(out)):
     by = lambda s: sum(x["stage"] == s for x in a)
     print(f"| {name} | {len(a)} | {kept} | {by('tighten')} | {by('hoist')} | {j['timings_s'].get('repair', 0):.2f} |")
 PY
+python3 bench/tight_nets.py "$out"
