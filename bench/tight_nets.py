@@ -47,7 +47,11 @@ def fmt(x, digits=2):
 
 def main():
     folder = sys.argv[1]
-    names = sorted(n for n in os.listdir(folder) if os.path.isdir(os.path.join(folder, n)) and n != "logs")
+    names = {n for n in os.listdir(folder) if os.path.isdir(os.path.join(folder, n)) and n != "logs"}
+    logs = os.path.join(folder, "logs")
+    if os.path.isdir(logs):  # runs that wrote no folder (no net) have a record only
+        names |= {n[: -len(".record.json")] for n in os.listdir(logs) if n.endswith(".record.json")}
+    names = sorted(names)
     rows = [row(folder, n) for n in names]
     print("| object | end | knots | edges | rope m | worst frictionless | worst held (½μ) | sliding knots | edges < knot | select s | tighten s | repair s | run s |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -60,7 +64,7 @@ def main():
               f"{fmt(r['repair_s'])} | {fmt(r['seconds'], 1)} |")
     nets = [r for r in rows if r["net"]]
     print()
-    print(f"{len(rows)} objects: {len(nets)} tightened nets written, {sum(1 for r in nets if r['holds'])} hold at one tension; "
+    print(f"{len(rows)} objects, {sum(r['status'] == 'ok' for r in rows)} ok end to end: {len(nets)} tightened nets written, {sum(1 for r in nets if r['holds'])} hold at one tension; "
           f"{sum(r['short'] > 0 for r in nets)} with an edge shorter than a knot.")
     if nets:
         print(f"knots: median {statistics.median(r['knots'] for r in nets)}, most {max(r['knots'] for r in nets)}; "

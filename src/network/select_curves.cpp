@@ -536,6 +536,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
   std::vector<char> active(nl, 1);
   SelectResult result;
   SelectStats& st = result.stats;
+  st.shortest = opt.minimize_length;
   for (int l : opt.excluded_loops)
     if (l >= 0 && l < nl && active[l]) {
       active[l] = 0;

@@ -64,12 +64,15 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
   next.reselections = current.reselections;
   next.reinforcement_rounds = current.reinforcement_rounds;
   next.tied_in = current.tied_in;
+  next.shortest = current.shortest;
   for (const auto& [stage, seconds] : current.stage_seconds)
     if (static_cast<int>(stage) < static_cast<int>(p.first_stage())) next.stage_seconds.emplace_back(stage, seconds);
   switch (p.kind) {
+    case Proposal::Kind::kShortest:
     case Proposal::Kind::kLeaveOut:
       next.excluded_curves.insert(next.excluded_curves.end(), p.leave_out_curves.begin(), p.leave_out_curves.end());
       next.excluded_loops.insert(next.excluded_loops.end(), p.leave_out_loops.begin(), p.leave_out_loops.end());
+      if (p.kind == Proposal::Kind::kShortest) next.shortest = true;
       if (current.selection) {  // what its selection needed stands (select_curves.h)
         next.relaxations_done = current.selection->relaxations_done;
         for (size_t l = 0; l < current.selection->active_loops.size(); ++l)

@@ -153,6 +153,7 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
   so.node_limit = node_limit;
   so.excluded_curves = net.excluded_curves;
   so.excluded_loops = net.excluded_loops;
+  so.minimize_length = net.shortest;
   so.relaxations_done = net.relaxations_done;
   so.dropped_loops = net.dropped_loops;
   SelectResult sel = select_rope_net(intake.surface, net.loops.loops, net.curves, so);

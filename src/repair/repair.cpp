@@ -32,6 +32,10 @@ bool comes_back_the_same(const TightenStats& now, const TightenStats& before) {
 
 bool none_held(const HoistResult& h) { return h.stats.feasible_pairs == 0; }
 
+bool holds_at_one_tension(const NetState& s) {
+  return s.tightened && s.unwritable.empty() && s.tightened->stats.holds_at_one_tension;
+}
+
 // The points at fraction `at` of their length of the edges over the limit in the plan.
 std::vector<Vec3> overloaded_points(const RopeGraph& net, const HoistPlan& plan, double at) {
   std::vector<Vec3> points;
@@ -62,6 +66,7 @@ Stage Proposal::first_stage() const {
     case Kind::kLeaveOut: return Stage::kSelect;
     case Kind::kRemakeAround: return Stage::kField;
     case Kind::kTieIn: return Stage::kTighten;
+    case Kind::kShortest: return Stage::kSelect;
   }
   return Stage::kSelect;
 }
@@ -123,6 +128,10 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     } else if (!current.failure.empty() && !current.tightened && !sections_tried_) {
       propose_sections(current);
       sections_tried_ = true;
+    } else if (current.tightened && current.unwritable.empty() && !holds_at_one_tension(current) &&
+               !current.shortest && !shortest_tried_) {
+      propose_shortest(current);
+      shortest_tried_ = true;
     } else if (current.hoist && !current.hoist->plan.valid) {
       propose_reinforcement(current, notes);
       exhausted_ = reinforce_step_ >= 3;
@@ -232,6 +241,19 @@ void NetRepair::propose_reinforcement(const NetState& current, std::vector<std::
   }
 }
 
+// A net that would slide at one tension: its knots are kinked crossings of assistant curves.
+// The shortest net has the fewest (eq. 2 negated), so more of its knots are straight crossings
+// of key loops.
+void NetRepair::propose_shortest(const NetState& current) {
+  Proposal p;
+  p.kind = Proposal::Kind::kShortest;
+  p.answers = Stage::kTighten;
+  p.reason = "the tightened net would slide at one tension (" +
+             std::to_string(current.tightened->stats.sliding_knots) + " knots)";
+  p.text = "choose the shortest net instead of the longest (the fewest assistant curves)";
+  queue_.push_back(std::move(p));
+}
+
 // Key loops that gave no net at all: the fallback loops alone, from the cross field on.
 void NetRepair::propose_sections(const NetState& current) {
   if (!scene_.surface) return;
@@ -255,10 +277,13 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   bool keep = false;
   if (proposal.kind == Proposal::Kind::kLeaveOut)
     keep = tried.selection.has_value() && tried.failure.empty();  // a net chosen again goes on being repaired
+  else if (proposal.kind == Proposal::Kind::kShortest)
+    keep = holds_at_one_tension(tried);
   else if (!current.failure.empty())
     keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none
-  else
-    keep = tried.hoist && current.hoist && plans_better(*tried.hoist, *current.hoist);
+  else  // a better plan, on a net that holds at one tension wherever the current one does
+    keep = tried.hoist && current.hoist && plans_better(*tried.hoist, *current.hoist) &&
+           (holds_at_one_tension(tried) || !holds_at_one_tension(current));
   Attempt a;
   a.stage = stage_name(proposal.answers);
   a.reason = proposal.reason;

@@ -361,6 +361,7 @@ TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
 TEST(HoistPlan, CoarseToFineFindsTheWholeGridsPlanFromFewerPairs) {
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
+  opt.repair_budget = 0;  // the longest net, with many anchor pairs (the shortest has 6 knots)
   const RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
   ASSERT_TRUE(r.net.has_value());
   HoistOptions ho;

@@ -137,10 +137,38 @@ TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {
   EXPECT_FALSE(repair.next(still_none).has_value());  // not a second time
 }
 
+// A written net whose knots would slide at one tension: the shortest net is tried once, and
+// kept only if it holds at one tension; a better plan on a net that slides does not replace one
+// that holds.
+TEST(Repair, ANetThatSlidesAtOneTensionIsChosenAgainAsTheShortestOnce) {
+  NetRepair repair(NetRepairScene{}, options(10));
+  NetState slides = unsettled_net();
+  slides.unwritable.clear();
+  slides.tightened->stats.holds_at_one_tension = false;
+  slides.tightened->stats.sliding_knots = 1;
+  HoistResult safe;
+  safe.plan.valid = true;
+  slides.hoist = safe;
+  const std::optional<Proposal> p = repair.next(slides);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->kind, Proposal::Kind::kShortest);
+  EXPECT_EQ(p->first_stage(), Stage::kSelect);
+  NetState still = slides;
+  still.shortest = true;
+  EXPECT_FALSE(repair.judge(slides, still, *p, 0.1));  // slides too: not kept
+  EXPECT_FALSE(repair.next(slides).has_value());       // the plan is safe, nothing else to try
+  NetRepair again(NetRepairScene{}, options(10));
+  const Proposal q = *again.next(slides);
+  NetState holds = still;
+  holds.tightened->stats.holds_at_one_tension = true;
+  EXPECT_TRUE(again.judge(slides, holds, q, 0.1));
+}
+
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
   NetRepair repair(NetRepairScene{}, options(10));
   NetState net = unsettled_net();
   net.unwritable.clear();
+  net.tightened->stats.holds_at_one_tension = true;
   HoistResult h;
   h.plan.valid = true;
   net.hoist = h;

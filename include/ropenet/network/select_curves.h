@@ -29,8 +29,10 @@ struct SelectOptions {
   double time_limit_s = 600;        ///< per MILP solve, a guard against a hang only
   int max_cut_rounds = 30;          ///< connectivity cuts
   int port_stride = 5;              ///< seeds per port where curves meet a loop
-  /// Prefer the shortest net instead of the longest (eq. 2 negated). Then only constraints
-  /// hold the net together; tests use it to see the connectivity cuts at work.
+  /// Prefer the shortest net instead of the longest (eq. 2 negated): the fewest, shortest
+  /// curves the constraints allow, so that more knots are crossings of key loops. The repair
+  /// asks for it where the longest net would slide at one tension; tests use it to see the
+  /// connectivity cuts at work.
   bool minimize_length = false;
   double rope_radius = 0.005;       ///< unit frame; the digons whose ropes fall together (digons.cpp)
   /// Assistant curves (trace indices) the program may not choose: those through knots of an
@@ -60,6 +62,7 @@ struct SelectStats {
   std::string status;      ///< of the last solve
   std::vector<std::string> relaxations;  ///< what had to be relaxed, in order
   int selected = 0;        ///< curves chosen
+  bool shortest = false;   ///< the objective was the shortest net (SelectOptions::minimize_length)
   int shared_cap_paths = 0;  ///< cap paths that run along another for a stretch (crowded caps)
   int paired_caps = 0;       ///< ending loops too narrow for a knot, closed by paired paths
   int loops_left_out = 0;    ///< key loops that could not take part (see relaxations)

@@ -43,6 +43,7 @@ struct NetState {
   /// the loops its selection needed, not tried again.
   int relaxations_done = 0;
   std::vector<int> dropped_loops;
+  bool shortest = false;              ///< selected as the shortest net (SelectOptions::minimize_length), not the longest
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
@@ -62,6 +63,7 @@ struct Proposal {
     kLeaveOut,      ///< choose the net again without some curves or key loops (from selection)
     kRemakeAround,  ///< add key loops; make the net again around them (from the cross field)
     kTieIn,         ///< tie loops into the tightened net as it stands (from tightening)
+    kShortest,      ///< choose the shortest net instead of the longest (from selection)
   };
   Kind kind = Kind::kLeaveOut;
   Stage answers = Stage::kTighten;    ///< the stage whose result it repairs
@@ -99,6 +101,9 @@ struct NetRepairScene {
 /// - no net at all (a stage could not make its part from these key loops: the selection
 ///   infeasible, no room for a cap, two loops touching): once, the net made again around the
 ///   fallback loops alone (cross-sections around the principal axes), kept if it gives a net;
+/// - a written net that would slide at one tension: once, the shortest net instead of the
+///   longest (the fewest assistant curves: more of its knots are straight crossings of key
+///   loops), kept only if it holds at one tension;
 /// - a plan that is not safe: reinforcement loops (paper §5.2) through the overloaded edges
 ///   at half, a third and two thirds of their length — or, where no anchor pair holds the net,
 ///   one loop over the top — each made into the net again and tied into the net as it stands,
@@ -120,6 +125,7 @@ class NetRepair {
   void propose_leave_outs(const NetState& current);
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
   void propose_sections(const NetState& current);
+  void propose_shortest(const NetState& current);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
@@ -130,6 +136,7 @@ class NetRepair {
   bool leaving_out_loops_ = false;      ///< the queue leaves out key loops (the net came back the same)
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
   bool sections_tried_ = false;         ///< the net was made around the fallback loops once
+  bool shortest_tried_ = false;         ///< the shortest net was tried once
 };
 
 /// Whether a net's plan is better than another's: safe, or holding where the other does not,
