@@ -333,7 +333,7 @@ void check_one_tension(Context& c) {
   for (int n = 0; n < c.graph.num_nodes(); ++n) {
     const OneTensionBalance b = one_tension_balance(written_knot_forces(c, n), mu);
     worst_frictionless = std::max(worst_frictionless, b.frictionless);
-    if (b.friction_held > c.opt.balance_tol) ++sliding;
+    if (b.friction_held > c.opt.one_tension_tol) ++sliding;
     if (b.friction_held > worst) {
       worst = b.friction_held;
       worst_knot = n;
