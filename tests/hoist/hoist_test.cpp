@@ -270,6 +270,7 @@ RunResult hoisted(const std::string& input, RunOptions opt = {}) {
 TEST(HoistPlan, EveryCandidatePairMeetsTheRiggingRules) {
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
+  opt.repair_budget = 0;  // the longest net, with anchor pairs at the first lift height
   const RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
   const SurfaceDistance dist(r.intake.surface);
   const Vec3 up = r.intake.up, cog = r.intake.center_of_gravity;
