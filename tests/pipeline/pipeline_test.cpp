@@ -130,11 +130,14 @@ TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
-  ASSERT_FALSE(r.attempts.empty());  // reinforcement was tried, and none of it kept
+  // Reinforcement was tried, and none of it kept (nor the shortest net, which slides at one
+  // tension too: the torus's key loops alone do not make a net that holds).
+  int reinforcements = 0;
   for (const Attempt& a : r.attempts) {
-    EXPECT_EQ(a.stage, "hoist");
+    reinforcements += a.stage == "hoist";
     EXPECT_EQ(a.outcome.rfind("not kept", 0), 0u) << a.outcome;
   }
+  EXPECT_GT(reinforcements, 0);
   EXPECT_EQ(r.hoist->reinforcement_rounds, 0);
   // The result is the first net's: no reinforcement loop in it or among its loops.
   EXPECT_EQ(r.loops->count(LoopSource::kReinforcement), 0);
