@@ -16,10 +16,10 @@ struct ValidationOptions {
   double on_surface_unit = 2e-3;       ///< a knot this close to the surface touches it
   double tangent_reach_unit = 0.01;    ///< arc length over which a leaving direction is read
   double balance_tol = 0.05;           ///< |Σ unit tangents| (tangential part on the surface)
-  /// The one-tension rule's own tolerance (TightenOptions::residual_tol): a knot holds when its
-  /// friction-held residual is within it, as the run judges (the run's residuals and these
-  /// agree to 1e-6 on the corpus).
-  double one_tension_tol = 0.02;
+  /// The one-tension rule's own tolerance, the run's (TightenOptions::residual_tol): a knot
+  /// holds when its friction-held residual is within it, as the run judges (the run's
+  /// residuals and these agree to 1e-6 on the corpus).
+  double one_tension_tol = TightenOptions{}.residual_tol;
   double straight_tol = 0.02;          ///< off-surface polyline points: 1 − cos(turn) bound
   double anchor_on_net_tol_unit = 1e-3;
   double angle_tol = 1e-6;             ///< radians, hoist angle ranges
