@@ -103,6 +103,10 @@ class Fallback {
   }
 
   void run() {
+    if (opt_.fallback.principal_sections_only) {
+      add_principal_sections();
+      return;
+    }
     if (loops_.empty()) add_principal_sections();
     add_branch_loops();
     for (int round = 0; round < opt_.fallback.max_rounds; ++round)
@@ -124,7 +128,8 @@ class Fallback {
       std::vector<double> profile(n);
       for (int j = 0; j < n; ++j) profile[j] = total_length(plane_sections(mesh_, adj_, axis, offset_at(range, j, n)));
       std::vector<double> offsets;
-      for (int j : waists(profile, opt_.fallback.waist_ratio)) offsets.push_back(offset_at(range, j, n));
+      if (!opt_.fallback.principal_sections_only)
+        for (int j : waists(profile, opt_.fallback.waist_ratio)) offsets.push_back(offset_at(range, j, n));
       if (offsets.empty()) offsets.push_back(axis.dot(centroid_));
       for (double offset : offsets)
         for (SurfaceCurve& c : plane_sections(mesh_, adj_, axis, offset))
@@ -133,7 +138,8 @@ class Fallback {
             ++added;
           }
     }
-    notes_.push_back("the segmentation gave no key loop: added " + std::to_string(added) +
+    notes_.push_back(std::string(opt_.fallback.principal_sections_only ? "" : "the segmentation gave no key loop: ") +
+                     "added " + std::to_string(added) +
                      " cross-sections around the principal axes (at waists, else through the centroid)");
   }
 

@@ -42,9 +42,13 @@ void make_net(NetState& net, Stage from, long node_limit, const IntakeResult& in
   try {
     stage(Stage::kField, [&] { net.field = call_cross_field(intake, net.loops.loops, progress); });
     stage(Stage::kCurves, [&] { net.curves = call_assistant_curves(intake, net.loops.loops, net.field, options, progress); });
-    stage(Stage::kSelect, [&] { net.selection = call_selection(intake, net, node_limit, options, progress); });
-    stage(Stage::kTighten,
-          [&] { net.tightened = call_tightening(intake, net.selection->graph, options, progress, net.unwritable); });
+    stage(Stage::kSelect, [&] {
+      net.selection = net.cage ? call_cage(intake, net, options, progress)
+                               : call_selection(intake, net, node_limit, options, progress);
+    });
+    stage(Stage::kTighten, [&] {
+      net.tightened = call_tightening(intake, net.selection->graph, options, progress, net.unwritable, net.cage);
+    });
     if (!net.unwritable.empty()) return;
     stage(Stage::kHoist, [&] { net.hoist = call_hoist(intake, net.tightened->graph, options, progress); });
   } catch (const NoNetError& e) {
@@ -65,6 +69,8 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
   next.reinforcement_rounds = current.reinforcement_rounds;
   next.tied_in = current.tied_in;
   next.shortest = current.shortest;
+  next.cage = current.cage;
+  next.cage_starts = current.cage_starts;
   for (const auto& [stage, seconds] : current.stage_seconds)
     if (static_cast<int>(stage) < static_cast<int>(p.first_stage())) next.stage_seconds.emplace_back(stage, seconds);
   switch (p.kind) {
@@ -81,6 +87,14 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
             next.dropped_loops.push_back(static_cast<int>(l));
       }
       ++next.reselections;
+      break;
+    case Proposal::Kind::kCage:
+      next.loops.loops = p.add_loops;
+      next.excluded_loops.clear();
+      next.excluded_curves.clear();
+      next.reselections = 0;
+      next.cage = true;
+      next.cage_starts = p.cage_starts;
       break;
     case Proposal::Kind::kRemakeAround:
       if (p.replace_loops) {
@@ -138,7 +152,7 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
     const auto try_start = Clock::now();
     NetState tried = proposed(net, *p, intake, options, &quiet);
     const long node_limit =
-        p->kind == Proposal::Kind::kRemakeAround ? options.reinforcement_node_limit : options.selection_node_limit;
+        p->kind == Proposal::Kind::kRemakeAround || p->kind == Proposal::Kind::kCage ? options.reinforcement_node_limit : options.selection_node_limit;
     if (tried.failure.empty()) make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr);
     if (repair.judge(net, tried, *p, seconds_since(try_start))) net = std::move(tried);
     quiet.note("repair: " + repair.attempts().back().outcome);

@@ -7,10 +7,15 @@
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/hoist/materials.h"
+#include "ropenet/network/cage_net.h"
 #include "ropenet/intake/rope_size.h"
 #include "ropenet/tighten/net_metrics.h"
 
 namespace ropenet {
+
+// Levenberg–Marquardt steps that settle a cage's knots at one tension after its edges are
+// shortened (TightenOptions::one_tension_steps): its loops are straight already, so few.
+constexpr int kCageSettleSteps = 30;
 namespace {
 
 std::string fixed(double x, int digits) {
@@ -169,10 +174,14 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
 }
 
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
-                              Progress* progress, std::string& unwritable) {
+                              Progress* progress, std::string& unwritable, bool one_tension) {
   TightenOptions to;
   to.rope_radius = rope_clearance_unit(intake, options);
   to.friction = options.friction;
+  if (one_tension) {  // a cage's knots balance at one tension: settled as they are judged
+    to.tension_ratio = 1;
+    to.one_tension_steps = kCageSettleSteps;
+  }
   TightenResult t = tighten_net(intake.surface, net, to);
   const TightenStats& st = t.stats;
   if (progress) {
@@ -184,6 +193,14 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
     progress->fact("max_knot_residual", st.max_residual);
   }
   unwritable = unwritable_reason(st, to);
+  if (one_tension && unwritable.empty()) {  // a cage's edges were shortened one by one (network/cage_net.h)
+    const auto meet = ropes_meeting_away_from_knots(t.graph, to.rope_radius, kKnotSizeRadii * to.rope_radius);
+    if (meet)
+      unwritable = "ropes " + std::to_string(meet->first) + " and " + std::to_string(meet->second) +
+                   " of the cage cross without a knot once tightened; not written";
+    else if (st.length_after > st.length_before)
+      unwritable = "the cage got longer when tightened; not written";
+  }
   if (!unwritable.empty()) return t;
   measure_tightened_net(intake.surface, t, to.rope_radius);
   if (progress) {
@@ -191,6 +208,40 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
     if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
   }
   return t;
+}
+
+SelectResult call_cage(const IntakeResult& intake, const NetState& net, const RunOptions& options, Progress* progress) {
+  CageOptions co;
+  co.geodesic.clearance = rope_clearance_unit(intake, options);
+  co.geodesic.spacing = mean_edge_length(intake.surface);
+  co.knot_size = kKnotSizeRadii * co.geodesic.clearance;
+  co.geodesic.reach = co.knot_size;
+  co.geodesic.tol = 0.25 * TightenOptions{}.residual_tol;
+  std::vector<Polyline> starts = net.cage_starts;
+  for (const KeyLoop& l : net.loops.loops)
+    if (l.source == LoopSource::kReinforcement) starts.push_back(l.curve.points);
+  const CageResult cage = cage_net(SurfaceDistance(intake.surface), starts, co);
+  if (progress)
+    for (size_t l = 0; l < cage.loops.size(); ++l)
+      progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +
+                     " in " + std::to_string(cage.loops[l].steps) + " steps (pull " +
+                     std::to_string(cage.loops[l].max_pull).substr(0, 6) + ", length " +
+                     std::to_string(cage.loops[l].length).substr(0, 6) + ")");
+  if (cage.graph.nodes.empty()) throw NoNetError("no cage of loops: " + cage.why_not);
+  SelectResult sel;
+  sel.graph = cage.graph;
+  sel.active_loops.assign(net.loops.loops.size(), 1);
+  sel.stats.loop_crossings = sel.graph.num_nodes();
+  sel.stats.length_unit = sel.graph.total_length();
+  sel.stats.shortest = true;
+  sel.stats.status = "cage";
+  if (progress) {
+    progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +
+                   " rope edges: a cage of " + std::to_string(cage.loops_in_net) + " loops");
+    progress->fact("knots", sel.graph.num_nodes());
+    progress->fact("rope_length_unit", sel.graph.total_length());
+  }
+  return sel;
 }
 
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress) {

@@ -28,7 +28,10 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
 /// Tightening (paper §5.1), measured (tightness eq. 14, penetration) where the net may be
 /// written; `unwritable` says why it may not (empty if it may).
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
-                              Progress* progress, std::string& unwritable);
+                              Progress* progress, std::string& unwritable, bool one_tension = false);
+/// The cage (network/cage_net.h) around the net's loops, as a selection of no curves. Throws
+/// NoNetError.
+SelectResult call_cage(const IntakeResult& intake, const NetState& net, const RunOptions& options, Progress* progress);
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress);
 /// The rope's circuit (paper §5.3) into `net`, from the highest knot, and the guide.
 AssemblyGuide call_assembly(const IntakeResult& intake, RopeGraph& net, const RunOptions& options, Progress* progress);

@@ -51,10 +51,18 @@ std::vector<Vec3> overloaded_points(const RopeGraph& net, const HoistPlan& plan,
 std::string net_outcome(const NetState& s) {
   if (!s.failure.empty()) return s.failure;
   if (!s.unwritable.empty()) return s.unwritable;
-  if (!s.hoist) return "tightened, " + std::to_string(s.tightened ? s.tightened->graph.num_nodes() : 0) + " knots";
-  if (s.hoist->plan.valid) return "safe plan, max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
-  if (none_held(*s.hoist)) return "no anchor pair holds its net";
-  return "max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
+  std::string net = "tightened";
+  if (s.tightened) {
+    const TightenStats& st = s.tightened->stats;
+    net = std::to_string(s.tightened->graph.num_nodes()) + " knots, " +
+          (st.holds_at_one_tension ? std::string("holds at one tension")
+                                   : "slides at one tension (" + std::to_string(st.sliding_knots) + " knots, worst " +
+                                         shortened(st.max_one_tension_friction_held, 5) + ")");
+  }
+  if (!s.hoist) return net;
+  if (s.hoist->plan.valid) return net + "; safe plan, max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
+  if (none_held(*s.hoist)) return net + "; no anchor pair holds its net";
+  return net + "; max stress " + shortened(s.hoist->stats.max_stress_ratio, 5) + " of the limit";
 }
 
 const double kAlongOverloadedEdge[] = {0.5, 1.0 / 3, 2.0 / 3};
@@ -67,6 +75,7 @@ Stage Proposal::first_stage() const {
     case Kind::kRemakeAround: return Stage::kField;
     case Kind::kTieIn: return Stage::kTighten;
     case Kind::kShortest: return Stage::kSelect;
+    case Kind::kCage: return Stage::kField;
   }
   return Stage::kSelect;
 }
@@ -119,6 +128,13 @@ NetRepair::NetRepair(const NetRepairScene& scene, const NetRepairOptions& option
 
 std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
   if (tries_left() <= 0) return std::nullopt;
+  // Where there is no net to write, first, once: a net of straight strands, which needs nothing
+  // of the nets that failed but the object.
+  const bool written = current.tightened && current.unwritable.empty() && current.failure.empty();
+  if (queue_.empty() && !cage_tried_ && !written && (current.tightened || !current.failure.empty())) {
+    cage_tried_ = true;
+    propose_cage(current);
+  }
   if (queue_.empty() && !exhausted_) {
     // The leave-outs of a net are proposed at once; the reinforcements step by step along the
     // overloaded edges, the next step only once the tries of the one before were not kept.
@@ -132,6 +148,9 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
                !current.shortest && !shortest_tried_) {
       propose_shortest(current);
       shortest_tried_ = true;
+    } else if (written && !holds_at_one_tension(current) && !cage_tried_) {  // then the cage, once
+      propose_cage(current);
+      cage_tried_ = true;
     } else if (current.hoist && !current.hoist->plan.valid) {
       propose_reinforcement(current, notes);
       exhausted_ = reinforce_step_ >= 3;
@@ -254,6 +273,40 @@ void NetRepair::propose_shortest(const NetState& current) {
   queue_.push_back(std::move(p));
 }
 
+// A net that does not hold at one tension (or no net): a net of loops alone around the object as
+// a whole — the principal cross-sections through the centroid, each settled as a closed geodesic
+// and knotted where they cross, so both ropes pass straight through every knot (decision 051).
+void NetRepair::propose_cage(const NetState& current) {
+  if (!scene_.surface) return;
+  KeyLoopsOptions o;
+  o.fallback.principal_sections_only = true;
+  KeyLoopsResult sections = fallback_key_loops(*scene_.surface, o);  // for the field: reinforcement loops follow it
+  if (sections.loops.empty()) return;
+  const std::string reason = !current.failure.empty()     ? current.failure
+                             : !current.unwritable.empty() ? current.unwritable
+                                                           : "the tightened net would slide at one tension (" +
+                                                                 std::to_string(current.tightened->stats.sliding_knots) + " knots)";
+  // Two starts: the cross-sections themselves, on the surface (each component a loop), and
+  // their convex hulls in their planes, round the whole object across its hollows.
+  std::vector<Polyline> on_surface;
+  for (const KeyLoop& l : sections.loops) on_surface.push_back(l.curve.points);
+  const std::pair<std::vector<Polyline>, std::string> starts[] = {
+      {on_surface, " cross-sections through the centroid normal to the principal axes"},
+      {principal_section_hulls(*scene_.surface), " loops round the object in its principal planes (the sections' hulls)"}};
+  for (const auto& [loops, what] : starts) {
+    if (loops.size() < 2) continue;
+    Proposal p;
+    p.kind = Proposal::Kind::kCage;
+    p.answers = Stage::kTighten;
+    p.add_loops = sections.loops;
+    p.cage_starts = loops;
+    p.reason = reason;
+    p.text = "make a cage of " + std::to_string(loops.size()) + what +
+             ", each settled as a closed geodesic, knotted where they cross";
+    queue_.push_back(std::move(p));
+  }
+}
+
 // Key loops that gave no net at all: the fallback loops alone, from the cross field on.
 void NetRepair::propose_sections(const NetState& current) {
   if (!scene_.surface) return;
@@ -277,7 +330,7 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   bool keep = false;
   if (proposal.kind == Proposal::Kind::kLeaveOut)
     keep = tried.selection.has_value() && tried.failure.empty();  // a net chosen again goes on being repaired
-  else if (proposal.kind == Proposal::Kind::kShortest)
+  else if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
     keep = holds_at_one_tension(tried);
   else if (!current.failure.empty())
     keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none

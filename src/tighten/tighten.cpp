@@ -1,6 +1,7 @@
 // Tightening (paper §5.1): edges shortened between fixed knots, knots moved to balance.
 #include "ropenet/tighten/tighten.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -115,7 +116,10 @@ class KnotRelaxer {
   KnotForces forces(int k) const {
     return knot_forces(net_, incident_[k], k, dist_, contact_, opt_.rope_radius, knot_size_, min_edge_);
   }
-  double residual(int k) const { return tied_balance(forces(k), opt_.friction, opt_.tension_ratio).residual; }
+  // At one tension (ratio 1) the knots are moved with the friction the verdict allows (½ μ,
+  // kOneTensionFrictionShare), so a knot the moves leave is one the verdict passes.
+  double move_friction() const { return opt_.tension_ratio >= 1 ? kOneTensionFrictionShare * opt_.friction : opt_.friction; }
+  double residual(int k) const { return tied_balance(forces(k), move_friction(), opt_.tension_ratio).residual; }
 
   // Moves knot k out of imbalance: first along what is left of its ropes' pull once the
   // surface and friction have taken their share (the way the net slides, shortening it), by
@@ -128,14 +132,14 @@ class KnotRelaxer {
   bool move_knot(int k) {
     const Vec3 knot = net_.nodes[k];
     const SurfaceDistance::Query q = dist_.query(knot);
-    const TiedBalance tied = tied_balance(forces(k), opt_.friction, opt_.tension_ratio);
+    const TiedBalance tied = tied_balance(forces(k), move_friction(), opt_.tension_ratio);
     const Vec3 pull = tied.force, normal = tied.push;
     const bool stays_on = q.signed_distance <= contact_ && pull.dot(normal) < 0;
     Vec3 drive = pull;
     if (stays_on) {
       // Friction takes up to μ times the push into the surface; only the excess moves it.
       const Vec3 sideways = pull - pull.dot(normal) * normal;
-      const double excess = sideways.norm() - opt_.friction * -pull.dot(normal);
+      const double excess = sideways.norm() - move_friction() * -pull.dot(normal);
       if (excess <= 0) return false;
       drive = sideways * (excess / sideways.norm());
     }
@@ -189,6 +193,80 @@ class KnotRelaxer {
     return false;
   }
 
+  // What knot k's four ropes leave unbalanced at one tension without friction (paper eq. 11):
+  // their unit pulls summed, less what touching knots and the surface can push back.
+  Vec3 one_tension_imbalance(int k) const {
+    const KnotForces f = forces(k);
+    Vec3 pull = Vec3::Zero();
+    for (const Vec3& u : f.directions) pull += u;
+    pull = without_touching_push(pull, f.touching);
+    if (!f.in_contact) return pull;
+    const double pn = pull.dot(f.normal);
+    return pn > 0 ? pull : Vec3(pull - pn * f.normal);
+  }
+
+  double one_tension_cost() const {
+    double sum = 0;
+    for (int k = 0; k < net_.num_nodes(); ++k) sum += one_tension_imbalance(k).squaredNorm();
+    return sum;
+  }
+
+  // Settling at one tension: every knot's one-tension imbalance driven to zero together by
+  // Levenberg–Marquardt over the knots' positions in their tangent planes, the Jacobian by
+  // finite differences (each knot moved alone, its edges dragged and shortened again). It finds
+  // the nearest balance, a minimum of the length or a saddle that friction holds, which rounds
+  // of single-knot moves that may only shorten the net slide past on convex parts. A step is
+  // kept only if it lowers the imbalance without a rope crossing the object, an edge shrinking
+  // through the knot size or a guarded layout changing. Returns the steps kept.
+  int settle_at_one_tension(int max_steps, double tol) {
+    const int n = net_.num_nodes();
+    int kept = 0;
+    double damping = 1e-3;
+    // Every edge shortened as a step's edges are, so the imbalance a step is judged against is
+    // that of the net as the steps make it (the rounds leave edges straightened in mid-air).
+    for (int e = 0; e < net_.num_edges(); ++e) {
+      const Polyline line = net_.edges[e].polyline;
+      if (!drag_edge(e, line)) net_.edges[e].polyline = line;
+      else if (shorten(e); polyline_length(net_.edges[e].polyline) > polyline_length(line)) net_.edges[e].polyline = line;
+    }
+    for (int step = 0; step < max_steps; ++step) {
+      Eigen::VectorXd r(3 * n);
+      double worst = 0;
+      for (int k = 0; k < n; ++k) {
+        r.segment<3>(3 * k) = one_tension_imbalance(k);
+        worst = std::max(worst, r.segment<3>(3 * k).norm());
+      }
+      if (worst <= tol) break;
+      std::vector<Vec3> t1(n), t2(n);
+      std::vector<bool> on(n);
+      std::vector<double> reach(n);
+      const Eigen::MatrixXd jac = one_tension_jacobian(r, t1, t2, on, reach);
+      const Eigen::MatrixXd jtj = jac.transpose() * jac;
+      const Eigen::VectorXd jtr = jac.transpose() * r;
+      bool improved = false;
+      for (int tries = 0; tries < 8 && !improved; ++tries, damping *= 4) {
+        Eigen::MatrixXd a = jtj;
+        for (int i = 0; i < a.rows(); ++i) a(i, i) += damping * std::max(jtj(i, i), 1e-9);
+        Eigen::VectorXd delta = -a.ldlt().solve(jtr);
+        if (!delta.allFinite()) continue;
+        double scale = 1;
+        for (int k = 0; k < n; ++k) {
+          const double move = std::hypot(delta(2 * k), delta(2 * k + 1));
+          if (move > reach[k]) scale = std::min(scale, reach[k] / move);
+        }
+        // Backtracking along the step: an edge shrinking towards the knot size (two knots the
+        // balance draws together, which then touch) stops a full step but not a shorter one.
+        for (int half = 0; half < 4 && !improved; ++half, scale *= 0.5)
+          improved = try_knot_steps(delta * scale, t1, t2, on, r.squaredNorm());
+      }
+      if (!improved) break;
+      ++kept;
+      damping = std::max(1e-6, damping / 16);
+    }
+    total_length_ = net_.total_length();
+    return kept;
+  }
+
   // A move is kept if it lowers the largest residual about the knot — or, once that alone
   // leaves every knot stuck, if it lowers either that or the sum of their squares. The largest
   // alone refuses every first move where a knot's neighbours are as unbalanced as it is (a
@@ -215,6 +293,74 @@ class KnotRelaxer {
   }
 
  private:
+  // The one-tension imbalances' finite-difference Jacobian in each knot's two tangent
+  // directions (t1, t2: filled), each knot moved alone by a step within its reach (a quarter
+  // of its knot size or a tenth of its shortest edge, `reach` filled with the largest step
+  // a settling may take there); on: whether it stays on the surface.
+  Eigen::MatrixXd one_tension_jacobian(const Eigen::VectorXd& r, std::vector<Vec3>& t1, std::vector<Vec3>& t2,
+                                       std::vector<bool>& on, std::vector<double>& reach) {
+    const int n = net_.num_nodes();
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(3 * n, 2 * n);
+    for (int k = 0; k < n; ++k) {
+      const Vec3 knot = net_.nodes[k];
+      const SurfaceDistance::Query q = dist_.query(knot);
+      const Vec3 normal = offset_normal(q, knot);
+      on[k] = q.signed_distance <= contact_;
+      t1[k] = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
+      t2[k] = normal.cross(t1[k]);
+      const std::vector<int> edges = incident_edges(k);
+      std::vector<Polyline> saved;
+      double shortest = 1e300;
+      for (int e : edges) {
+        saved.push_back(net_.edges[e].polyline);
+        shortest = std::min(shortest, polyline_length(saved.back()));
+      }
+      reach[k] = std::min(knot_size_, 0.25 * shortest);
+      const double h = std::min(0.25 * knot_size_, 0.1 * shortest);
+      for (int axis = 0; axis < 2; ++axis) {
+        const Vec3 moved = place_knot(knot + h * (axis == 0 ? t1[k] : t2[k]), on[k]);
+        const Vec3 along = moved - knot;
+        const double d = along.dot(axis == 0 ? t1[k] : t2[k]);
+        if (d > 1e-12 && place_knot_and_ropes(k, moved, edges, saved))
+          for (int j : knots_around(k)) jac.block<3, 1>(3 * j, 2 * k + axis) = (one_tension_imbalance(j) - r.segment<3>(3 * j)) / d;
+        net_.nodes[k] = knot;
+        for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
+      }
+    }
+    return jac;
+  }
+
+  // Moves every knot by its part of `delta` (tangent coordinates), drags and shortens every
+  // edge; kept (true) if nothing crossed the object, no edge shrank through the knot size, no
+  // guarded layout changed and the one-tension imbalance fell below `cost_before`.
+  bool try_knot_steps(const Eigen::VectorXd& delta, const std::vector<Vec3>& t1, const std::vector<Vec3>& t2,
+                      const std::vector<bool>& on, double cost_before) {
+    const std::vector<Vec3> nodes = net_.nodes;
+    std::vector<Polyline> lines;
+    for (const RopeEdge& e : net_.edges) lines.push_back(e.polyline);
+    const auto restore = [&] {
+      net_.nodes = nodes;
+      for (size_t e = 0; e < lines.size(); ++e) net_.edges[e].polyline = lines[e];
+      return false;
+    };
+    for (int k = 0; k < net_.num_nodes(); ++k) {
+      const Vec3 moved = place_knot(nodes[k] + delta(2 * k) * t1[k] + delta(2 * k + 1) * t2[k], on[k]);
+      if (segment_crosses_object(dist_, nodes[k], moved)) return restore();
+      net_.nodes[k] = moved;
+    }
+    for (int e = 0; e < net_.num_edges(); ++e) {
+      if (!drag_edge(e, lines[e])) return restore();
+      shorten(e);
+      const double l = polyline_length(net_.edges[e].polyline);
+      if (l < min_edge_ && l < polyline_length(lines[e])) return restore();
+    }
+    for (int k = 0; k < net_.num_nodes(); ++k)
+      if (guarded_[k] && !layout_kept(k)) return restore();
+    if (net_.total_length() > length_limit_) return restore();  // pulled tight, a net gets no longer
+    if (one_tension_cost() >= cost_before) return restore();
+    return true;
+  }
+
   // Puts knot k at `moved`, drags its edges (from `saved`) along and shortens them; false if an
   // edge was dragged through the object or shrank through the knot size (knots may come to
   // touch but not pass into each other). The caller restores the knot and `saved` if it rejects.
@@ -474,7 +620,7 @@ void measure(const SurfaceDistance& dist, const KnotRelaxer& relax, const RopeGr
   st.mean_evenness = 0;
   for (int k = 0; k < net.num_nodes(); ++k) {
     const KnotForces f = relax.forces(k);
-    const double r = tied_balance(f, opt.friction, opt.tension_ratio).residual;
+    const double r = relax.residual(k);
     st.max_residual = std::max(st.max_residual, r);
     st.mean_residual += r / net.num_nodes();
     const OneTensionBalance one = one_tension_balance(f, kOneTensionFrictionShare * opt.friction);
@@ -569,6 +715,9 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
       break;
     }
   }
+  // Then the net is settled at one tension, the rule it is judged by.
+  if (opt.move_knots && opt.one_tension_steps > 0)
+    st.settle_steps = relax.settle_at_one_tension(opt.one_tension_steps, 0.5 * opt.residual_tol);
   // Points the last shortenings and uncrossings left bending in mid-air (DESIGN §6: straight
   // or on the surface), straightened before the net is measured.
   for (RopeEdge& e : result.graph.edges)

@@ -182,6 +182,25 @@ TEST_P(Corpus, EveryKnotHasDegreeFourAndTheNetIsOnePiece) {
 TEST_P(Corpus, EveryCrossingOfTwoRopesIsAKnot) {
   const RopeGraph& g = result().graph;
   const TriMesh& s = result().surface;
+  if (doc()["selection"]["status"] == "cage") {
+    // A cage is drawn round the object, not on its surface (its faces may hold the object's
+    // handles, so V − E + F is a sphere's at most): checked in space instead — away from their
+    // knots, no two ropes come within a rope's radius of each other.
+    EXPECT_LE(g.num_nodes() - g.num_edges() + rotation_faces(g), 2);
+    const double radius = doc()["tightening"]["rope_radius_unit"].get<double>();
+    const double knot = doc()["tightening"]["knot_size_unit"].get<double>();
+    const auto away_from_knots = [&](const RopeEdge& e, const Vec3& p) {
+      return (p - g.nodes[e.ends[0]]).norm() > knot && (p - g.nodes[e.ends[1]]).norm() > knot;
+    };
+    for (int a = 0; a < g.num_edges(); ++a)
+      for (int b = a + 1; b < g.num_edges(); ++b)
+        for (const Vec3& p : g.edges[a].polyline) {
+          if (!away_from_knots(g.edges[a], p) || !away_from_knots(g.edges[b], p)) continue;
+          EXPECT_GT(squared_distance_to_polyline(p, g.edges[b].polyline), radius * radius)
+              << "edges " << a << " and " << b << " meet away from a knot";
+        }
+    return;
+  }
   const int chi = s.num_vertices() - s.num_faces() / 2;
   const int net_chi = g.num_nodes() - g.num_edges() + rotation_faces(g);
   const int unknotted = doc()["selection"]["unknotted_crossings"].get<int>();

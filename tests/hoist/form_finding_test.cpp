@@ -246,6 +246,7 @@ double hook_imbalance(const HoistPlan& plan, const Vec3& up) {
 TightenedModel tightened(const std::string& input) {
   RunOptions opt;
   opt.stop_after = Stage::kTighten;
+  opt.repair_budget = 0;  // the net as selected and tightened: what these tests plan on, whatever the repair would choose
   TightenedModel m{run_pipeline(load_input(input), input, opt), {}};
   m.hoist.rope_radius = rope_clearance_unit(m.run.intake, opt);
   return m;

@@ -53,7 +53,7 @@ TEST(Pipeline, AFullRunEndsWithTheRopesCircuitAndGuide) {
 // Paper §5.2: at 250 kg the dumbbell's net has no plan under the nylon limit (its best is about
 // 1.05 λ); a reinforcement loop through the overloaded edge, a new net around it, and the plan
 // is safe (about 0.89 λ). Without the reinforcement the same run stays unsafe.
-TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
+TEST(Pipeline, AnOverloadedNetIsRepairedUntilItHoldsAtOneTensionWithASafePlan) {
   RunOptions opt;
   opt.mass_kg = 250;
   opt.stop_after = Stage::kHoist;
@@ -62,16 +62,18 @@ TEST(Pipeline, AnOverloadedNetIsReinforcedUntilItsPlanIsSafe) {
   const RunResult plain = run_pipeline(dumbbell, "shape:dumbbell", opt);
   ASSERT_TRUE(plain.hoist.has_value());
   EXPECT_FALSE(plain.hoist->valid);
-  EXPECT_EQ(plain.loops->count(LoopSource::kReinforcement), 0);
+  EXPECT_FALSE(plain.tightening->holds_at_one_tension);
 
   opt.repair_budget = RunOptions{}.repair_budget;
   const RunResult reinforced = run_pipeline(dumbbell, "shape:dumbbell", opt);
   ASSERT_TRUE(reinforced.hoist.has_value());
   EXPECT_TRUE(reinforced.hoist->valid);
-  EXPECT_GE(reinforced.hoist->reinforcement_rounds, 1);
-  EXPECT_GE(reinforced.loops->count(LoopSource::kReinforcement), 1);
+  EXPECT_TRUE(reinforced.tightening->holds_at_one_tension);
   EXPECT_LE(reinforced.hoist->max_stress_pa, reinforced.hoist->material.yield_pa);
   EXPECT_GT(reinforced.net->num_edges(), 0);
+  int kept = 0;
+  for (const Attempt& a : reinforced.attempts) kept += a.outcome.rfind("kept", 0) == 0;
+  EXPECT_GE(kept, 1);  // the net written is one a repair made
   bool timed = false;
   for (const StageTiming& t : reinforced.timings) timed |= t.stage == "repair";
   EXPECT_TRUE(timed);
@@ -119,22 +121,22 @@ class LastFacts : public Progress {
   std::map<std::string, double> numbers;
 };
 
-// The built-in torus at 600 kg: its best plan is over the limit; a round of reinforcement is
-// tried (the run times it), and where the reinforced net's plan is no better the first net is
-// kept — and the facts the log ends with are that net's.
+// The built-in torus at 1200 kg: its best plan is over the limit; rounds of reinforcement are
+// tried (the run times them), and where the reinforced net's plan is no better the net before
+// them is kept — and the facts the log ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
-  opt.mass_kg = 600;
+  opt.mass_kg = 1200;
   opt.stop_after = Stage::kHoist;
   LastFacts facts;
   const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
-  // Reinforcement was tried, and none of it kept (nor the shortest net, which slides at one
-  // tension too: the torus's key loops alone do not make a net that holds).
+  // Reinforcement was tried, and none of it kept (whatever net the repairs of tightening chose).
   int reinforcements = 0;
   for (const Attempt& a : r.attempts) {
-    reinforcements += a.stage == "hoist";
+    if (a.stage != "hoist") continue;
+    ++reinforcements;
     EXPECT_EQ(a.outcome.rfind("not kept", 0), 0u) << a.outcome;
   }
   EXPECT_GT(reinforcements, 0);

@@ -123,7 +123,11 @@ TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {
   NetState none;
   none.loops.loops.resize(1);  // one segmentation loop
   none.failure = "curve selection is infeasible";
-  const std::optional<Proposal> p = repair.next(none);
+  std::optional<Proposal> p = repair.next(none);
+  for (int cages = 0; p && p->kind == Proposal::Kind::kCage && cages < 2; ++cages) {  // the cages first (tested below), here no better
+    EXPECT_FALSE(repair.judge(none, none, *p, 0.1));
+    p = repair.next(none);
+  }
   ASSERT_TRUE(p.has_value());
   EXPECT_EQ(p->kind, Proposal::Kind::kRemakeAround);
   EXPECT_TRUE(p->replace_loops);
@@ -162,6 +166,53 @@ TEST(Repair, ANetThatSlidesAtOneTensionIsChosenAgainAsTheShortestOnce) {
   NetState holds = still;
   holds.tightened->stats.holds_at_one_tension = true;
   EXPECT_TRUE(again.judge(slides, holds, q, 0.1));
+}
+
+TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsThenHulls) {
+  const TriMesh sphere = make_shape("sphere");
+  const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
+  NetRepair repair(scene, options(10));
+  NetState slides = unsettled_net();
+  slides.unwritable.clear();
+  slides.tightened->stats.holds_at_one_tension = false;
+  slides.tightened->stats.sliding_knots = 1;
+  const Proposal shortest = *repair.next(slides);
+  ASSERT_EQ(shortest.kind, Proposal::Kind::kShortest);
+  NetState still = slides;
+  still.shortest = true;
+  ASSERT_FALSE(repair.judge(slides, still, shortest, 0.1));
+  const std::optional<Proposal> p = repair.next(slides);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_EQ(p->kind, Proposal::Kind::kCage);
+  EXPECT_EQ(p->first_stage(), Stage::kField);
+  EXPECT_EQ(p->cage_starts.size(), 3u);  // a sphere's three sections through its centre
+  for (const Polyline& start : p->cage_starts) EXPECT_NEAR(polyline_length(start), 2 * M_PI * 0.5, 0.05);
+  for (const KeyLoop& l : p->add_loops) EXPECT_EQ(l.source, LoopSource::kFallback);
+  NetState cage_slides = slides;
+  cage_slides.cage = true;
+  EXPECT_FALSE(repair.judge(slides, cage_slides, *p, 0.1));  // kept only if it holds
+  const Proposal hulls = *repair.next(slides);               // then from the sections' hulls
+  EXPECT_EQ(hulls.kind, Proposal::Kind::kCage);
+  EXPECT_EQ(hulls.cage_starts.size(), 3u);
+  EXPECT_FALSE(repair.judge(slides, cage_slides, hulls, 0.1));
+  EXPECT_FALSE(repair.next(slides).has_value());  // once: nothing else for a net whose plan is not in question
+  NetRepair again(scene, options(10));
+  again.judge(slides, still, *again.next(slides), 0.1);
+  const Proposal q = *again.next(slides);
+  NetState holds = cage_slides;
+  holds.tightened->stats.holds_at_one_tension = true;
+  EXPECT_TRUE(again.judge(slides, holds, q, 0.1));
+}
+
+TEST(Repair, WhereNoNetCanBeWrittenTheCageComesFirst) {
+  const TriMesh sphere = make_shape("sphere");
+  const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
+  NetRepair unwritable(scene, options(10));
+  EXPECT_EQ(unwritable.next(unsettled_net())->kind, Proposal::Kind::kCage);
+  NetState none;
+  none.failure = "curve selection infeasible";
+  NetRepair no_net(scene, options(10));
+  EXPECT_EQ(no_net.next(none)->kind, Proposal::Kind::kCage);
 }
 
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {

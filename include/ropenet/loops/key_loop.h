@@ -33,6 +33,9 @@ struct FallbackOptions {
   double waist_ratio = 0.85;
   int sections_per_axis = 41;    ///< candidate plane positions along each principal axis
   int max_rounds = 8;            ///< rounds of "cut, find free parts, add loops"
+  /// Only rule R1 (the cross-sections around the principal axes), whatever loops there are:
+  /// the cage the repair makes a net of where the nets around the key loops slide.
+  bool principal_sections_only = false;
 };
 
 struct KeyLoopsOptions {

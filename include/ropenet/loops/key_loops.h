@@ -29,6 +29,10 @@ KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& opt
 /// rules add (docs/method/loops.md). The repair makes a net around these where the key loops
 /// gave none.
 KeyLoopsResult fallback_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options = {});
+/// The convex hull, in its plane, of each of the three cross-sections through the centroid
+/// normal to the principal axes (closed: first point repeated last): a rope's start round the
+/// whole object in that plane, across its hollows (the cage's loops, network/cage_net.h).
+std::vector<Polyline> principal_section_hulls(const TriMesh& mesh);
 /// The same from an SDF already computed (only the clustering or the loop rules change).
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options = {});

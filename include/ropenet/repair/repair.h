@@ -44,6 +44,8 @@ struct NetState {
   int relaxations_done = 0;
   std::vector<int> dropped_loops;
   bool shortest = false;              ///< selected as the shortest net (SelectOptions::minimize_length), not the longest
+  bool cage = false;                  ///< a cage (network/cage_net.h), tightened at one tension
+  std::vector<Polyline> cage_starts;  ///< the cage's loops as they start (its reinforcement loops are added)
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
@@ -64,13 +66,15 @@ struct Proposal {
     kRemakeAround,  ///< add key loops; make the net again around them (from the cross field)
     kTieIn,         ///< tie loops into the tightened net as it stands (from tightening)
     kShortest,      ///< choose the shortest net instead of the longest (from selection)
+    kCage,          ///< the shortest net around the principal cross-sections alone (from the cross field)
   };
   Kind kind = Kind::kLeaveOut;
   Stage answers = Stage::kTighten;    ///< the stage whose result it repairs
   std::vector<int> leave_out_curves;  ///< kLeaveOut: added to the curves left out
   std::vector<int> leave_out_loops;   ///< kLeaveOut: added to the key loops left out
-  std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops
+  std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops; kCage: its loops
   bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
+  std::vector<Polyline> cage_starts;  ///< kCage: the loops the cage starts from (round the whole object)
   std::string reason;                 ///< what is wrong with the current net
   std::string text;                   ///< what the try changes, for a person
   Stage first_stage() const;
@@ -126,6 +130,7 @@ class NetRepair {
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
   void propose_sections(const NetState& current);
   void propose_shortest(const NetState& current);
+  void propose_cage(const NetState& current);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
@@ -137,6 +142,7 @@ class NetRepair {
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
   bool sections_tried_ = false;         ///< the net was made around the fallback loops once
   bool shortest_tried_ = false;         ///< the shortest net was tried once
+  bool cage_tried_ = false;             ///< the cage of cross-sections was tried once
 };
 
 /// Whether a net's plan is better than another's: safe, or holding where the other does not,

@@ -44,6 +44,8 @@ struct TightenOptions {
   double residual_tol = 0.02;  ///< force-balance residual at a knot (tied_balance, units of tension)
   int max_rounds = 200;        ///< rounds of knot moves (each knot once per round)
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
+  /// Levenberg–Marquardt steps that settle the knots at one tension after the rounds (0: none).
+  int one_tension_steps = 0;
   /// Arc length at which the order of the ropes round a knot is read (the validator's).
   double layout_reach = 0.01;
 };
@@ -53,6 +55,7 @@ struct TightenStats {
   double length_after = 0;
   int rounds = 0;             ///< rounds of knot moves
   int knot_moves = 0;         ///< accepted knot moves
+  int settle_steps = 0;       ///< kept steps of the settling at one tension
   int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
   int uncrossed_knots = 0;    ///< knots whose ropes came out crossed and were exchanged back
   int restored_knots = 0;      ///< knots whose ropes left their order and were moved till they kept it

@@ -1,0 +1,42 @@
+// A net of closed loops alone, knotted where they cross: the cage (docs/decisions/051). Each
+// loop is first settled as a closed geodesic near its start (core/closed_geodesic.h); every
+// crossing of two loops is a knot of degree 4 through which both ropes pass straight, so the
+// net balances at one tension wherever its loops are straight.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ropenet/core/closed_geodesic.h"
+#include "ropenet/core/rope_graph.h"
+#include "ropenet/core/signed_distance.h"
+
+namespace ropenet {
+
+struct CageOptions {
+  ClosedGeodesicOptions geodesic;  ///< how each loop is settled (clearance, spacing, reach)
+  double knot_size = 0.03;         ///< no two knots closer than two of these (unit frame)
+};
+
+struct CageResult {
+  RopeGraph graph;                   ///< rotation filled, circuit empty; empty if no net
+  std::vector<ClosedGeodesicResult> loops;  ///< each loop as settled
+  int loops_in_net = 0;              ///< loops that cross another (the others are left out)
+  std::string why_not;               ///< why there is no net, if there is none
+};
+
+/// The cage around `starts` (closed polylines near the surface): each settled as a closed
+/// geodesic, those crossing no other left out, knots at the crossings. No net (`why_not`) if a
+/// loop does not settle or crosses itself, two crossings lie within two knot sizes, two loops
+/// touch without crossing, or the loops that cross fall apart into several nets.
+CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options);
+
+/// Two edges of `net` whose ropes come within `radius` of each other farther than `knot_size`
+/// from their knots (two ropes crossing without a knot), or none. A cage is checked with it once
+/// tightened: its edges are shortened one by one, and nothing else keeps one from sliding
+/// across another.
+std::optional<std::pair<int, int>> ropes_meeting_away_from_knots(const RopeGraph& net, double radius, double knot_size);
+
+}  // namespace ropenet

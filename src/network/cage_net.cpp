@@ -1,0 +1,169 @@
+// The cage: closed loops settled as closed geodesics, knotted where they cross (docs/decisions/051).
+#include "ropenet/network/cage_net.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ropenet/core/knot_geometry.h"
+#include "ropenet/core/shortest_rope.h"
+#include "ropenet/core/surface_curve.h"
+
+namespace ropenet {
+namespace {
+
+struct Crossing {
+  int loop[2];      ///< the two loops
+  double at[2];     ///< position along each: segment index + parameter
+  Vec3 point;
+};
+
+struct LoopPair {
+  std::vector<Crossing> crossings;
+  std::vector<Vec3> touches;  ///< where they come within the clearance without crossing
+};
+
+double side(const Vec3& p, const Vec3& a, const Vec3& along, const Vec3& normal) { return (p - a).cross(along).dot(normal); }
+
+// Where closed polylines a and b (last point = first) cross, seen along the surface normal.
+LoopPair crossings_of(const SurfaceDistance& distance, const Polyline& a, const Polyline& b, int la, int lb,
+                      double touch, double merge) {
+  LoopPair out;
+  for (size_t i = 0; i + 1 < a.size(); ++i) {
+    const Vec3 da = a[i + 1] - a[i];
+    for (size_t j = 0; j + 1 < b.size(); ++j) {
+      const Vec3 db = b[j + 1] - b[j];
+      if ((0.5 * (a[i] + a[i + 1]) - 0.5 * (b[j] + b[j + 1])).norm() > 0.5 * (da.norm() + db.norm()) + touch) continue;
+      const SegmentApproach ap = segment_approach(a[i], a[i + 1], b[j], b[j + 1]);
+      if (ap.distance > touch) continue;
+      const Vec3 point = 0.5 * (a[i] + ap.s * da + b[j] + ap.t * db);
+      const Vec3 normal = offset_normal(distance.query(point), point);
+      const bool a_across = side(a[i], b[j], db, normal) * side(a[i + 1], b[j], db, normal) <= 0;
+      const bool b_across = side(b[j], a[i], da, normal) * side(b[j + 1], a[i], da, normal) <= 0;
+      if (!(a_across && b_across)) {
+        out.touches.push_back(point);
+        continue;
+      }
+      const bool seen = std::any_of(out.crossings.begin(), out.crossings.end(),
+                                    [&](const Crossing& c) { return (c.point - point).norm() < merge; });
+      if (!seen) out.crossings.push_back({{la, lb}, {i + ap.s, j + ap.t}, point});
+    }
+  }
+  return out;
+}
+
+// Whether two stretches of the loop farther apart along it than `apart` come within `touch`.
+bool crosses_itself(const Polyline& loop, double touch, double apart) {
+  const size_t n = loop.size() - 1;
+  std::vector<double> arc(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) arc[i + 1] = arc[i] + (loop[i + 1] - loop[i]).norm();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const double along = arc[j] - arc[i + 1];
+      if (along < apart || arc[n] - (arc[j + 1] - arc[i]) < apart) continue;  // neighbours, either way round
+      if (segment_approach(loop[i], loop[i + 1], loop[j], loop[j + 1]).distance < touch) return true;
+    }
+  return false;
+}
+
+// The loop's points strictly between positions `from` and `to` (segment + parameter, walking
+// forward, wrapping once if to ≤ from).
+void append_between(const Polyline& loop, double from, double to, Polyline& out) {
+  const int n = static_cast<int>(loop.size()) - 1;
+  int k = static_cast<int>(std::floor(from)) + 1;
+  const double end = to > from ? to : to + n;
+  for (; k < end; ++k) out.push_back(loop[k % n]);
+}
+
+}  // namespace
+
+CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options) {
+  CageResult out;
+  const double touch = 2 * options.geodesic.clearance;  // centre lines closer than a rope's diameter touch
+  for (const Polyline& s : starts) out.loops.push_back(closed_geodesic_near(distance, s, options.geodesic));
+  const int nl = static_cast<int>(out.loops.size());
+  std::vector<char> kept(nl);
+  for (int l = 0; l < nl; ++l)  // a figure of eight is no strand
+    kept[l] = !crosses_itself(out.loops[l].loop, options.geodesic.clearance, 2 * options.knot_size);
+  std::vector<Crossing> all;
+  std::vector<Vec3> touches;
+  for (int a = 0; a < nl; ++a)
+    for (int b = a + 1; b < nl; ++b) {
+      if (!kept[a] || !kept[b]) continue;
+      LoopPair p = crossings_of(distance, out.loops[a].loop, out.loops[b].loop, a, b, touch, options.knot_size);
+      all.insert(all.end(), p.crossings.begin(), p.crossings.end());
+      touches.insert(touches.end(), p.touches.begin(), p.touches.end());
+    }
+  std::vector<std::vector<std::pair<double, int>>> on_loop(nl);  // (position, knot)
+  for (int k = 0; k < static_cast<int>(all.size()); ++k)
+    for (int s = 0; s < 2; ++s) on_loop[all[k].loop[s]].emplace_back(all[k].at[s], k);
+  for (int l = 0; l < nl; ++l) {
+    if (on_loop[l].empty()) continue;
+    ++out.loops_in_net;
+  }
+  if (all.size() < 2) {
+    out.why_not = "the loops cross at fewer than two places";
+    return out;
+  }
+  for (size_t i = 0; i < all.size(); ++i)
+    for (size_t j = i + 1; j < all.size(); ++j)
+      if ((all[i].point - all[j].point).norm() < 2 * options.knot_size) {
+        out.why_not = "two crossings lie within two knot sizes";
+        return out;
+      }
+  for (const Vec3& t : touches) {
+    const bool at_knot = std::any_of(all.begin(), all.end(), [&](const Crossing& c) { return (c.point - t).norm() < options.knot_size; });
+    if (!at_knot) {
+      out.why_not = "two loops touch without crossing";
+      return out;
+    }
+  }
+  RopeGraph& g = out.graph;
+  for (const Crossing& c : all) g.nodes.push_back(c.point);
+  for (int l = 0; l < nl; ++l) {
+    auto& knots = on_loop[l];
+    std::sort(knots.begin(), knots.end());
+    const Polyline& loop = out.loops[l].loop;
+    for (size_t i = 0; i < knots.size(); ++i) {
+      const auto& [from, k0] = knots[i];
+      const auto& [to, k1] = knots[(i + 1) % knots.size()];
+      RopeEdge e;
+      e.ends = {k0, k1};
+      e.kind = EdgeKind::kKeyLoop;
+      e.polyline.push_back(g.nodes[k0]);
+      append_between(loop, from, knots.size() == 1 ? from : to, e.polyline);
+      e.polyline.push_back(g.nodes[k1]);
+      g.edges.push_back(std::move(e));
+    }
+  }
+  if (connected_components(g) != 1) {
+    out.why_not = "the loops that cross make " + std::to_string(connected_components(g)) + " separate nets";
+    out.graph = {};
+    return out;
+  }
+  for (int n = 0; n < g.num_nodes(); ++n) {
+    const Vec3 normal = offset_normal(distance.query(g.nodes[n]), g.nodes[n]);
+    const auto rot = rotation_from_geometry(g, n, normal, 0.5 * options.knot_size);
+    if (!rot) {
+      out.why_not = "two ropes leave knot " + std::to_string(n) + " in the same direction";
+      out.graph = {};
+      return out;
+    }
+    g.rotation.push_back(*rot);
+  }
+  return out;
+}
+
+std::optional<std::pair<int, int>> ropes_meeting_away_from_knots(const RopeGraph& net, double radius, double knot_size) {
+  const auto away = [&](const RopeEdge& e, const Vec3& p) {
+    return (p - net.nodes[e.ends[0]]).norm() > knot_size && (p - net.nodes[e.ends[1]]).norm() > knot_size;
+  };
+  for (int a = 0; a < net.num_edges(); ++a)
+    for (int b = a + 1; b < net.num_edges(); ++b)
+      for (const Vec3& p : net.edges[a].polyline)
+        if (away(net.edges[a], p) && away(net.edges[b], p) &&
+            squared_distance_to_polyline(p, net.edges[b].polyline) <= radius * radius)
+          return std::make_pair(a, b);
+  return std::nullopt;
+}
+
+}  // namespace ropenet

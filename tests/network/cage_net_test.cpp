@@ -1,0 +1,96 @@
+// The cage: three loops round a sphere, each settled as a great circle, knotted at their six
+// crossings — a net of degree 4 that balances at one tension; loops that touch no other are
+// left out, and loops that cross nowhere make no net.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ropenet/core/frame.h"
+#include "ropenet/intake/shapes.h"
+#include "ropenet/network/cage_net.h"
+#include "ropenet/tighten/tighten.h"
+
+namespace ropenet {
+namespace {
+
+TriMesh unit_sphere() {
+  const TriMesh sphere = make_shape("sphere");
+  return to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+}
+
+// A loop round the sphere about `axis`, tipped a little and wobbling (not a geodesic).
+Polyline loop_about(const Vec3& axis, double wobble) {
+  const Vec3 a = (std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(axis).normalized();
+  const Vec3 b = axis.cross(a);
+  Polyline loop;
+  for (int i = 0; i < 120; ++i) {
+    const double phi = 2 * M_PI * i / 120;
+    loop.push_back(0.5 * (std::cos(phi) * a + std::sin(phi) * b + wobble * std::sin(2 * phi + 0.3) * axis).normalized());
+  }
+  return loop;
+}
+
+CageOptions cage_options() {
+  CageOptions o;
+  o.geodesic.clearance = 0.01;
+  o.geodesic.spacing = 0.02;
+  o.geodesic.reach = 0.06;
+  o.geodesic.tol = 0.02;
+  o.knot_size = 0.06;
+  return o;
+}
+
+TEST(CageNet, ThreeLoopsRoundASphereMakeSixKnotsOfDegreeFourThatBalanceAtOneTension) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const CageResult cage = cage_net(distance, {loop_about(Vec3::UnitX(), 0.1), loop_about(Vec3::UnitY(), 0.1),
+                                              loop_about(Vec3::UnitZ(), 0.1)}, cage_options());
+  ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
+  EXPECT_EQ(cage.loops_in_net, 3);
+  EXPECT_EQ(cage.graph.num_nodes(), 6);
+  EXPECT_EQ(cage.graph.num_edges(), 12);
+  EXPECT_EQ(connected_components(cage.graph), 1);
+  const auto incident = incident_halfedges(cage.graph);
+  for (int k = 0; k < cage.graph.num_nodes(); ++k) EXPECT_EQ(incident[k].size(), 4u);
+  ASSERT_EQ(cage.graph.rotation.size(), 6u);
+  for (const RopeEdge& e : cage.graph.edges) {
+    EXPECT_EQ(e.polyline.front(), cage.graph.nodes[e.ends[0]]);
+    EXPECT_EQ(e.polyline.back(), cage.graph.nodes[e.ends[1]]);
+  }
+  // Tightened as it is judged (one tension, friction half used), it holds.
+  TightenOptions to;
+  to.rope_radius = 0.01;
+  to.tension_ratio = 1;
+  to.one_tension_steps = 30;
+  const TightenResult t = tighten_net(mesh, cage.graph, to);
+  EXPECT_TRUE(t.stats.holds_at_one_tension) << t.stats.max_one_tension_friction_held;
+  EXPECT_LT(t.stats.max_one_tension_frictionless, 0.05);
+}
+
+TEST(CageNet, ALoopThatCrossesNoOtherIsLeftOut) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  // Two great circles cross twice; a third loop, wholly in the air away from the sphere, crosses neither.
+  Polyline far;
+  for (int i = 0; i < 60; ++i) {
+    const double phi = 2 * M_PI * i / 60;
+    far.push_back(Vec3(2 + 0.1 * std::cos(phi), 0.1 * std::sin(phi), 0));
+  }
+  const CageResult cage = cage_net(distance, {loop_about(Vec3::UnitX(), 0), loop_about(Vec3::UnitY(), 0), far},
+                                   cage_options());
+  ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
+  EXPECT_EQ(cage.loops_in_net, 2);
+  EXPECT_EQ(cage.graph.num_nodes(), 2);
+  EXPECT_EQ(cage.graph.num_edges(), 4);
+}
+
+TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const CageResult cage = cage_net(distance, {loop_about(Vec3::UnitZ(), 0)}, cage_options());
+  EXPECT_TRUE(cage.graph.nodes.empty());
+  EXPECT_FALSE(cage.why_not.empty());
+}
+
+}  // namespace
+}  // namespace ropenet
