@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace ropenet {
 namespace {
@@ -19,36 +20,87 @@ Frame2 horizontal_frame(const Vec3& up) {
   return f;
 }
 
+// The vertical and the hook an object hangs from when it hangs from two slings.
+struct Hang {
+  Vec3 up, lift;
+  double tilt = 0;
+};
+
 class Rules {
  public:
   Rules(const TriangleTree& object, const Vec3& cog, const Vec3& lift, const Vec3& up, const CandidateOptions& o)
-      : object_(object), cog_(cog), lift_(lift), up_(up.normalized()), opt_(o) {}
+      : object_(object), cog_(cog), level_{up.normalized(), lift, 0}, opt_(o) {}
 
-  // Angle of the sling from p to the lift point above the horizontal.
-  double sling_angle(const Vec3& p) const {
-    return std::asin(std::clamp((lift_ - p).normalized().dot(up_), -1.0, 1.0));
+  const Hang& level() const { return level_; }
+
+  // Angle of the sling from p to the hook above the horizontal of `hang`.
+  static double sling_angle(const Vec3& p, const Hang& hang) {
+    return std::asin(std::clamp((hang.lift - p).normalized().dot(hang.up), -1.0, 1.0));
   }
 
   // An anchor on its own: away from knots, above the centre of gravity, a sling in the angle
-  // range that reaches the lift point without touching the object.
-  bool qualifies(const NetPoint& p, double edge_length) const {
+  // range that reaches the hook without touching the object.
+  bool qualifies(const NetPoint& p, double edge_length, const Hang& hang) const {
     if (p.knot < 0 && (p.arc < opt_.end_margin || p.arc > edge_length - opt_.end_margin)) return false;
-    if ((p.position - cog_).dot(up_) <= 0) return false;
-    const double a = sling_angle(p.position);
+    if ((p.position - cog_).dot(hang.up) <= 0) return false;
+    const double a = sling_angle(p.position, hang);
     if (a < opt_.min_sling_angle || a > opt_.max_sling_angle) return false;
     // The sling starts a little off the net (the rope's own point is at the clearance).
-    const Vec3 dir = (lift_ - p.position).normalized();
-    return !object_.first_intersection(p.position + 2e-3 * dir, lift_).has_value();
+    const Vec3 dir = (hang.lift - p.position).normalized();
+    return !object_.first_intersection(p.position + 2e-3 * dir, hang.lift).has_value();
   }
 
-  double apex(const Vec3& a, const Vec3& b) const {
-    return std::acos(std::clamp((a - lift_).normalized().dot((b - lift_).normalized()), -1.0, 1.0));
+  // The object hung from anchors at a and b turns until its centre of gravity is in their
+  // slings' plane: its vertical is up turned the least way into the plane through a, b and the
+  // centre of gravity, and the hook is on that vertical as far from the centre of gravity as
+  // the level lift point. None where the plane is vertical no way (a, b and the centre of
+  // gravity in one line, or the plane horizontal).
+  std::optional<Hang> hang_from(const Vec3& a, const Vec3& b) const {
+    const Vec3 normal = (a - cog_).cross(b - cog_);
+    if (normal.norm() <= 1e-12 * (a - cog_).norm() * (b - cog_).norm()) return std::nullopt;
+    const Vec3 m = normal.normalized();
+    const Vec3 u = level_.up - level_.up.dot(m) * m;
+    if (u.norm() < 1e-9) return std::nullopt;
+    const Vec3 up = u.normalized();
+    const double reach = (level_.lift - cog_).dot(level_.up);
+    return Hang{up, cog_ + reach * up, std::acos(std::clamp(up.dot(level_.up), -1.0, 1.0))};
+  }
+
+  // The tilt a pair (a, b) gives: the angle between up and the plane through a, b and the
+  // centre of gravity (cheap: no hook, no rules).
+  double tilt_of(const Vec3& a, const Vec3& b) const {
+    const Vec3 normal = (a - cog_).cross(b - cog_);
+    const double n = normal.norm();
+    return n > 0 ? std::asin(std::min(1.0, std::abs(normal.dot(level_.up)) / n)) : M_PI / 2;
+  }
+
+  double apex(const Vec3& a, const Vec3& b, const Hang& hang) const {
+    return std::acos(std::clamp((a - hang.lift).normalized().dot((b - hang.lift).normalized()), -1.0, 1.0));
   }
   bool apex_ok(double angle) const { return angle >= opt_.min_apex_angle && angle <= opt_.max_apex_angle; }
 
+  // The pair (a, b) hung from `hang`, if both anchors and the angle between the slings meet
+  // the rules there.
+  std::optional<AnchorPair> pair(const NetPoint& a, double length_a, const NetPoint& b, double length_b,
+                                 const Hang& hang) const {
+    const double apex_angle = apex(a.position, b.position, hang);
+    // (a itself qualified on the level; a tilted hook it must meet again)
+    if (!apex_ok(apex_angle) || (hang.tilt > 0 && !qualifies(a, length_a, hang)) || !qualifies(b, length_b, hang))
+      return std::nullopt;
+    AnchorPair p;
+    p.anchors = {a, b};
+    p.sling_angle = {sling_angle(a.position, hang), sling_angle(b.position, hang)};
+    p.apex_angle = apex_angle;
+    p.up = hang.up;
+    p.lift = hang.lift;
+    p.tilt = hang.tilt;
+    return p;
+  }
+
  private:
   const TriangleTree& object_;
-  Vec3 cog_, lift_, up_;
+  Vec3 cog_;
+  Hang level_;
   CandidateOptions opt_;
 };
 
@@ -111,21 +163,52 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
     }
   set.samples = static_cast<int>(samples.size());
   for (const NetPoint& p : samples)
-    if (rules.qualifies(p, length[p.edge])) set.anchors.push_back(p);
+    if (rules.qualifies(p, length[p.edge], rules.level())) set.anchors.push_back(p);
+  std::vector<std::vector<const NetPoint*>> anchors_on(net.num_edges());
+  for (const NetPoint& p : set.anchors) anchors_on[p.edge].push_back(&p);
 
+  const auto bearing_of = [&](const Vec3& p) {
+    const Vec3 offset = p - cog;
+    const Vec3 horizontal = offset - offset.dot(f.up) * f.up;
+    return std::atan2(horizontal.dot(f.y), horizontal.dot(f.x));
+  };
   for (const NetPoint& a : set.anchors) {
     const Vec3 offset = a.position - cog;
     const Vec3 horizontal = offset - offset.dot(f.up) * f.up;
     if (horizontal.norm() < 1e-9) continue;
     // One half of the compass (angle in [0, π)) picks; the partner lies on the other half.
-    const double bearing = std::atan2(horizontal.dot(f.y), horizontal.dot(f.x));
+    const double bearing = bearing_of(a.position);
     if (bearing < 0 || bearing >= M_PI) continue;
     const Vec3 side = horizontal.normalized();
     const Vec3 m = f.up.cross(side);
+    std::vector<bool> crossed(net.num_edges(), false);
     for (const NetPoint& b : plane_crossings(net, cog, m, side)) {
-      const double apex = rules.apex(a.position, b.position);
-      if (!rules.apex_ok(apex) || !rules.qualifies(b, length[b.edge])) continue;
-      set.pairs.push_back({{a, b}, {rules.sling_angle(a.position), rules.sling_angle(b.position)}, apex});
+      crossed[b.edge] = true;
+      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], b, length[b.edge], rules.level()))
+        set.pairs.push_back(*p);
+    }
+    // Edges beside the plane: the partner that tilts the object least, the slings' angles as
+    // even as may be among partners that tilt it alike (a tenth of a degree of tilt is worth a
+    // degree of difference between the slings).
+    const double angle_a = Rules::sling_angle(a.position, rules.level());
+    for (int e = 0; e < net.num_edges(); ++e) {
+      if (crossed[e]) continue;
+      const NetPoint* best = nullptr;
+      double best_cost = INFINITY;
+      for (const NetPoint* b : anchors_on[e]) {
+        if ((b->position - cog).dot(side) >= 0) continue;
+        const double be = bearing_of(b->position);
+        if (be >= 0 && be < M_PI) continue;  // found from b's side
+        const double tilt = rules.tilt_of(a.position, b->position);
+        if (tilt > opt.max_tilt) continue;
+        const double cost = tilt + 0.1 * std::abs(Rules::sling_angle(b->position, rules.level()) - angle_a);
+        if (cost < best_cost) best_cost = cost, best = b;
+      }
+      if (!best) continue;
+      const std::optional<Hang> hang = rules.hang_from(a.position, best->position);
+      if (!hang) continue;
+      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], *best, length[best->edge], *hang))
+        set.pairs.push_back(*p);
     }
   }
   return set;

@@ -76,7 +76,7 @@ std::vector<size_t> evenly_spread(size_t count, int budget) {
 // so each thread tells the QP to expect the one its previous pair had (which saves a run of
 // the interior point where it is right and costs one where it is wrong, changing no result).
 std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, FormFind net,
-                                     const Vec3& lift, const Vec3& up, double weight, int threads, std::vector<double>& ms) {
+                                     double weight, int threads, std::vector<double>& ms) {
   std::vector<PairStatics> out(pairs.size());
   ms.assign(pairs.size(), 0.0);
   if (pairs.empty()) return out;
@@ -86,14 +86,14 @@ std::vector<PairStatics> solve_pairs(const NetStatics& model, const std::vector<
   // mechanism needs a penalty a thousand times the usual: found once, not again for each pair),
   // and the others start there — the same start whatever the thread count.
   const auto first_start = std::chrono::steady_clock::now();
-  out[0] = model.solve(*pairs[0], lift, up, weight, {net});
+  out[0] = model.solve(*pairs[0], pairs[0]->lift, pairs[0]->up, weight, {net});
   ms[0] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_start).count();
   const double penalty = std::clamp(out[0].qp_penalty, CableStaticsOptions{}.first_penalty, kLargestFirstPenalty);
   auto work = [&](int t) {
     bool slipped = !out[0].feasible;
     for (size_t i = t + 1; i < pairs.size(); i += n) {
       const auto t0 = std::chrono::steady_clock::now();
-      out[i] = model.solve(*pairs[i], lift, up, weight, {net, slipped, {0, 0}, penalty});
+      out[i] = model.solve(*pairs[i], pairs[i]->lift, pairs[i]->up, weight, {net, slipped, {0, 0}, penalty});
       slipped = !out[i].feasible;
       ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -127,13 +127,12 @@ std::vector<size_t> closest_unheld(const std::vector<PairStatics>& solved, int b
 // 5–300 ms and seldom holds: with every unheld pair of the 13 bench rows lifted (1844 forms), 7
 // held, all within the 29 closest to balance at their height (docs/decisions/034-hoist-stage-time.md). Each
 // form's time is added to its pair's (`ms`). Returns how many were lifted.
-int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
-                 double weight, int budget, int threads, std::vector<PairStatics>& solved, std::vector<double>& ms) {
+int lift_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, double weight, int budget, int threads, std::vector<PairStatics>& solved, std::vector<double>& ms) {
   const std::vector<size_t> unheld = closest_unheld(solved, budget);
   std::vector<const AnchorPair*> leaders;
   for (size_t i : unheld) leaders.push_back(pairs[i]);
   std::vector<double> took;
-  std::vector<PairStatics> lifted = solve_pairs(model, leaders, FormFind::kLifted, lift, up, weight, threads, took);
+  std::vector<PairStatics> lifted = solve_pairs(model, leaders, FormFind::kLifted, weight, threads, took);
   for (size_t k = 0; k < unheld.size(); ++k) {
     take_if_closer(solved[unheld[k]], std::move(lifted[k]));
     ms[unheld[k]] += took[k];
@@ -149,11 +148,11 @@ struct SolvedPairs {
 };
 
 void solve_and_append(const NetStatics& model, const CandidateSet& set, const std::vector<size_t>& which,
-                      const Vec3& lift, const Vec3& up, double weight, int threads, SolvedPairs& out) {
+                      double weight, int threads, SolvedPairs& out) {
   std::vector<const AnchorPair*> pairs;
   for (size_t i : which) pairs.push_back(&set.pairs[i]);
   std::vector<double> ms;
-  std::vector<PairStatics> statics = solve_pairs(model, pairs, FormFind::kNever, lift, up, weight, threads, ms);
+  std::vector<PairStatics> statics = solve_pairs(model, pairs, FormFind::kNever, weight, threads, ms);
   out.pairs.insert(out.pairs.end(), pairs.begin(), pairs.end());
   out.ms.insert(out.ms.end(), ms.begin(), ms.end());
   for (PairStatics& s : statics) out.statics.push_back(std::move(s));
@@ -167,13 +166,13 @@ void solve_and_append(const NetStatics& model, const CandidateSet& set, const st
 // other where the net crosses the vertical plane through it); where none is, the rest of the
 // fine grid is solved, as if there had been no coarse pass
 // (docs/decisions/033-anchor-pairs-and-heights.md).
-SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget, const Vec3& lift, const Vec3& up,
+SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int budget,
                           double weight, double area, const MaterialSpec& material, const HoistOptions& opt) {
   const size_t stride = opt.search.coarse_stride, leaders_kept = opt.search.leaders_refined;
   const std::vector<size_t> fine = evenly_spread(set.pairs.size(), budget);
   SolvedPairs out;
   if (!opt.coarse_to_fine || fine.size() < static_cast<size_t>(opt.search.fewest_for_coarse)) {
-    solve_and_append(model, set, fine, lift, up, weight, opt.threads, out);
+    solve_and_append(model, set, fine, weight, opt.threads, out);
     return out;
   }
   std::vector<size_t> coarse, rest;
@@ -183,7 +182,7 @@ SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int 
     for (size_t k : positions) out.push_back(fine[k]);
     return out;
   };
-  solve_and_append(model, set, pairs_at(coarse), lift, up, weight, opt.threads, out);
+  solve_and_append(model, set, pairs_at(coarse), weight, opt.threads, out);
   struct Leader {
     double score;
     size_t position;  // on the fine grid
@@ -195,7 +194,7 @@ SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int 
     if (r.safe) leaders.push_back({r.score, coarse[c]});
   }
   if (leaders.empty()) {
-    solve_and_append(model, set, pairs_at(rest), lift, up, weight, opt.threads, out);
+    solve_and_append(model, set, pairs_at(rest), weight, opt.threads, out);
     return out;
   }
   std::stable_sort(leaders.begin(), leaders.end(), [](const Leader& a, const Leader& b) { return a.score < b.score; });
@@ -207,7 +206,7 @@ SolvedPairs solve_unmoved(const NetStatics& model, const CandidateSet& set, int 
       if (k % stride != 0) around.push_back(k);
   std::sort(around.begin(), around.end());
   around.erase(std::unique(around.begin(), around.end()), around.end());
-  solve_and_append(model, set, pairs_at(around), lift, up, weight, opt.threads, out);
+  solve_and_append(model, set, pairs_at(around), weight, opt.threads, out);
   return out;
 }
 
@@ -225,6 +224,9 @@ bool better(bool safe, double score, const Best& than) {
 
 void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const HoistOptions& opt) {
   const double area = rope_area(opt.rope_diameter_m);
+  plan.lift_point = best.pair->lift;
+  plan.vertical = best.pair->up;
+  plan.tilt_deg = best.pair->tilt * 180 / M_PI;
   for (int i = 0; i < 2; ++i) {
     plan.anchors[i].position = best.pair->anchors[i].position;
     plan.anchors[i].edge = best.pair->anchors[i].edge;
@@ -248,7 +250,7 @@ void fill_plan(HoistPlan& plan, const Best& best, const MaterialSpec& m, const H
 // is the loaded shape itself. So the best `opt.refined_pairs` pairs the unmoved net holds
 // (ranked as the plan ranks them) are form-found too, and take the found shape's figures where
 // that holds. Returns how many did.
-int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
+int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs,
                    double weight, double area, const MaterialSpec& material, const HoistOptions& opt,
                    std::vector<PairStatics>& solved) {
   struct Held {
@@ -266,7 +268,7 @@ int refine_leaders(const NetStatics& model, const std::vector<const AnchorPair*>
   std::vector<const AnchorPair*> leaders;
   for (const Held& h : held) leaders.push_back(pairs[h.index]);
   std::vector<double> unused_ms;
-  const std::vector<PairStatics> found = solve_pairs(model, leaders, FormFind::kLifted, lift, up, weight, opt.threads, unused_ms);
+  const std::vector<PairStatics> found = solve_pairs(model, leaders, FormFind::kLifted, weight, opt.threads, unused_ms);
   int refined = 0;
   for (size_t k = 0; k < held.size(); ++k)
     if (found[k].on_found_form && found[k].feasible) {
@@ -306,7 +308,7 @@ std::pair<int, int> family_of(const AnchorPair& p) {
 // before it slid) is given up: a family whose slides hold stalls orders of magnitude closer to
 // balance than one that does not (docs/decisions/034-hoist-stage-time.md). Returns how many
 // were slid; `held` counts those that hold.
-int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs, const Vec3& lift, const Vec3& up,
+int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>& pairs,
                   double weight, int choice, int budget, const HoistSearchOptions& search, int threads,
                   std::vector<PairStatics>& solved, int& held) {
   const std::vector<size_t> unheld = closest_unheld(solved, static_cast<int>(solved.size()));
@@ -334,7 +336,7 @@ int slide_leaders(const NetStatics& model, const std::vector<const AnchorPair*>&
     std::vector<const AnchorPair*> leaders;
     for (size_t k : round) leaders.push_back(pairs[unheld[k]]);
     std::vector<double> unused_ms;
-    const std::vector<PairStatics> slid = solve_pairs(model, leaders, FormFind::kSlide, lift, up, weight, threads, unused_ms);
+    const std::vector<PairStatics> slid = solve_pairs(model, leaders, FormFind::kSlide, weight, threads, unused_ms);
     for (size_t r = 0; r < round.size(); ++r) {
       taken[round[r]] = 1;
       Family& family = families[family_of(*leaders[r])];
@@ -368,9 +370,11 @@ double hook_offset(const PairStatics& s, const Vec3& cog, const Vec3& up) {
 // (α: the slings' angles to the horizontal); the secant method on δ, from that first step,
 // finds the cut that puts the loaded hook on the plumb line. The leveled statics replaces the
 // chosen one if it holds, and stays safe where that was. Returns whether it did.
-bool level_hook(const NetStatics& model, const AnchorPair& pair, const Vec3& lift, const Vec3& up, double weight,
-                const Vec3& cog, double area, const MaterialSpec& material, FormFind net, PairStatics& chosen) {
+bool level_hook(const NetStatics& model, const AnchorPair& pair, double weight, const Vec3& cog, double area,
+                const MaterialSpec& material, FormFind net, PairStatics& chosen) {
   constexpr int kLevelSolves = 6;
+  const Vec3& lift = pair.lift;
+  const Vec3& up = pair.up;
   constexpr double kLevel = 1e-3;  // unit frame: the hook this near the plumb line is on it
   double f0 = hook_offset(chosen, cog, up);
   if (std::abs(f0) <= kLevel) return false;
@@ -458,7 +462,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     Best here;
     const auto t0 = std::chrono::steady_clock::now();
     SolvedPairs unmoved =
-        solve_unmoved(model, set, opt.max_pairs_solved - st.solved_pairs, lift, up, weight, area, *material, opt);
+        solve_unmoved(model, set, opt.max_pairs_solved - st.solved_pairs, weight, area, *material, opt);
     const std::vector<const AnchorPair*>& pairs = unmoved.pairs;
     std::vector<PairStatics>& solved = unmoved.statics;
     std::vector<double>& ms = unmoved.ms;
@@ -474,19 +478,19 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     // form-finding, so they are sought only where no unmoved pair is safe.
     const int lifts = any_safe_in(solved) ? 0 : opt.max_pairs_form_found - st.form_found_pairs;
     if (opt.form_finding)
-      st.form_found_pairs += lift_leaders(model, pairs, lift, up, weight, lifts, opt.threads, solved, ms);
+      st.form_found_pairs += lift_leaders(model, pairs, weight, lifts, opt.threads, solved, ms);
     const auto t2 = std::chrono::steady_clock::now();
     st.lifted_seconds += seconds_between(t1, t2);
     solving_seconds += seconds_between(t0, t2);
     pair_ms.insert(pair_ms.end(), ms.begin(), ms.end());
-    if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, lift, up, weight, area, *material, opt, solved);
+    if (opt.form_finding) st.refined_pairs += refine_leaders(model, pairs, weight, area, *material, opt, solved);
     const auto t3 = std::chrono::steady_clock::now();
     st.refined_seconds += seconds_between(t2, t3);
     const bool any_safe = any_safe_in(solved);
     // A net whose slides have not held at one height seldom holds slid at another.
     const bool slides_hold = st.slid_held > 0 || st.slid_pairs == 0;
     if (opt.form_finding && !any_safe && slides_hold)
-      st.slid_pairs += slide_leaders(model, pairs, lift, up, weight, opt.slid_pairs, opt.max_slid_pairs, opt.search,
+      st.slid_pairs += slide_leaders(model, pairs, weight, opt.slid_pairs, opt.max_slid_pairs, opt.search,
                                      opt.threads, solved, st.slid_held);
     st.slid_seconds += seconds_between(t3, std::chrono::steady_clock::now());
     // In list order, whatever the thread count: the same plan every time.
@@ -505,7 +509,6 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     }
     if (here.pair && better(here.safe, here.score, best)) {
       best = std::move(here);
-      result.plan.lift_point = lift;
       st.lift_height = h;
       fill_plan(result.plan, best, *material, opt);
     }
@@ -516,7 +519,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
     const double tilt = hanging_tilt(best.statics.loaded_hook, cog, up) * 180 / M_PI;
     const FormFind net = best.statics.slid ? FormFind::kSlide : FormFind::kLifted;
     const auto t0 = std::chrono::steady_clock::now();
-    const bool leveled = level_hook(model, *best.pair, result.plan.lift_point, up, weight, cog, area, *material, net, best.statics);
+    const bool leveled = level_hook(model, *best.pair, weight, cog, area, *material, net, best.statics);
     st.leveled_seconds = seconds_between(t0, std::chrono::steady_clock::now());
     if (leveled) {
       best.safe = is_safe(best.statics, area, *material);

@@ -74,6 +74,23 @@ void append_between(const Polyline& loop, double from, double to, Polyline& out)
   for (; k < end; ++k) out.push_back(loop[k % n]);
 }
 
+// Whether the crossings of a new loop keep two knot sizes from each other and from the cage's,
+// and its touches are all at them (a rope that touches another without crossing is a crossing
+// without a knot).
+bool fits(const LoopPair& added, const std::vector<Crossing>& cage, double knot_size) {
+  for (size_t i = 0; i < added.crossings.size(); ++i) {
+    for (size_t j = i + 1; j < added.crossings.size(); ++j)
+      if ((added.crossings[i].point - added.crossings[j].point).norm() < 2 * knot_size) return false;
+    for (const Crossing& c : cage)
+      if ((added.crossings[i].point - c.point).norm() < 2 * knot_size) return false;
+  }
+  for (const Vec3& t : added.touches)
+    if (std::none_of(added.crossings.begin(), added.crossings.end(),
+                     [&](const Crossing& c) { return (c.point - t).norm() < knot_size; }))
+      return false;
+  return true;
+}
+
 }  // namespace
 
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options) {
@@ -81,42 +98,58 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   const double touch = 2 * options.geodesic.clearance;  // centre lines closer than a rope's diameter touch
   for (const Polyline& s : starts) out.loops.push_back(closed_geodesic_near(distance, s, options.geodesic));
   const int nl = static_cast<int>(out.loops.size());
-  std::vector<char> kept(nl);
-  for (int l = 0; l < nl; ++l)  // a figure of eight is no strand
-    kept[l] = !crosses_itself(out.loops[l].loop, options.geodesic.clearance, 2 * options.knot_size);
+  // The strands that may enter: straight to `admit_pull` and no figure of eight, straightest
+  // first (ties: the order of the starts).
+  std::vector<int> admitted;
+  for (int l = 0; l < nl; ++l)
+    if (out.loops[l].max_pull <= options.admit_pull &&
+        !crosses_itself(out.loops[l].loop, options.geodesic.clearance, 2 * options.knot_size))
+      admitted.push_back(l);
+  std::stable_sort(admitted.begin(), admitted.end(),
+                   [&](int a, int b) { return out.loops[a].max_pull < out.loops[b].max_pull; });
+  // Greedy: each admitted loop joins if it crosses a loop already in the cage, cleanly (it fits),
+  // up to max_loops. A loop beside one already in (the same closed geodesic from another start)
+  // touches it without crossing and stays out.
+  std::vector<int> chosen;
   std::vector<Crossing> all;
-  std::vector<Vec3> touches;
-  for (int a = 0; a < nl; ++a)
-    for (int b = a + 1; b < nl; ++b) {
-      if (!kept[a] || !kept[b]) continue;
-      LoopPair p = crossings_of(distance, out.loops[a].loop, out.loops[b].loop, a, b, touch, options.knot_size);
-      all.insert(all.end(), p.crossings.begin(), p.crossings.end());
-      touches.insert(touches.end(), p.touches.begin(), p.touches.end());
+  for (int l : admitted) {
+    if (static_cast<int>(chosen.size()) >= options.max_loops) break;
+    LoopPair added;
+    for (int c : chosen) {
+      LoopPair p = crossings_of(distance, out.loops[c].loop, out.loops[l].loop, c, l, touch, options.knot_size);
+      added.crossings.insert(added.crossings.end(), p.crossings.begin(), p.crossings.end());
+      added.touches.insert(added.touches.end(), p.touches.begin(), p.touches.end());
     }
+    if (!chosen.empty() && added.crossings.empty()) continue;
+    if (!fits(added, all, options.knot_size)) continue;
+    chosen.push_back(l);
+    all.insert(all.end(), added.crossings.begin(), added.crossings.end());
+  }
+  out.loops_in_net = static_cast<int>(chosen.size());
+  // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.
+  std::sort(chosen.begin(), chosen.end());
+  all.clear();
+  for (size_t i = 0; i < chosen.size(); ++i)
+    for (size_t j = i + 1; j < chosen.size(); ++j) {
+      const LoopPair p = crossings_of(distance, out.loops[chosen[i]].loop, out.loops[chosen[j]].loop, chosen[i],
+                                      chosen[j], touch, options.knot_size);
+      all.insert(all.end(), p.crossings.begin(), p.crossings.end());
+    }
+  if (admitted.size() < 2) {
+    out.why_not = "fewer than two of the " + std::to_string(nl) + " loops" +
+                  (std::isfinite(options.admit_pull)
+                       ? " settle straight to " + std::to_string(options.admit_pull).substr(0, 4) + " of the tension and"
+                       : "") +
+                  " do not cross themselves";
+    return out;
+  }
+  if (all.size() < 2) {
+    out.why_not = "no two straight loops cross cleanly at two places or more";
+    return out;
+  }
   std::vector<std::vector<std::pair<double, int>>> on_loop(nl);  // (position, knot)
   for (int k = 0; k < static_cast<int>(all.size()); ++k)
     for (int s = 0; s < 2; ++s) on_loop[all[k].loop[s]].emplace_back(all[k].at[s], k);
-  for (int l = 0; l < nl; ++l) {
-    if (on_loop[l].empty()) continue;
-    ++out.loops_in_net;
-  }
-  if (all.size() < 2) {
-    out.why_not = "the loops cross at fewer than two places";
-    return out;
-  }
-  for (size_t i = 0; i < all.size(); ++i)
-    for (size_t j = i + 1; j < all.size(); ++j)
-      if ((all[i].point - all[j].point).norm() < 2 * options.knot_size) {
-        out.why_not = "two crossings lie within two knot sizes";
-        return out;
-      }
-  for (const Vec3& t : touches) {
-    const bool at_knot = std::any_of(all.begin(), all.end(), [&](const Crossing& c) { return (c.point - t).norm() < options.knot_size; });
-    if (!at_knot) {
-      out.why_not = "two loops touch without crossing";
-      return out;
-    }
-  }
   RopeGraph& g = out.graph;
   for (const Crossing& c : all) g.nodes.push_back(c.point);
   for (int l = 0; l < nl; ++l) {

@@ -233,7 +233,7 @@ SelectResult call_cage(const IntakeResult& intake, const NetState& net, const Ru
   sel.active_loops.assign(net.loops.loops.size(), 1);
   sel.stats.loop_crossings = sel.graph.num_nodes();
   sel.stats.length_unit = sel.graph.total_length();
-  sel.stats.shortest = true;
+  sel.stats.shortest = false;  // not chosen by the length objective
   sel.stats.status = "cage";
   if (progress) {
     progress->note(std::to_string(sel.graph.num_nodes()) + " knots, " + std::to_string(sel.graph.num_edges()) +

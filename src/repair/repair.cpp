@@ -274,8 +274,9 @@ void NetRepair::propose_shortest(const NetState& current) {
 }
 
 // A net that does not hold at one tension (or no net): a net of loops alone around the object as
-// a whole — the principal cross-sections through the centroid, each settled as a closed geodesic
-// and knotted where they cross, so both ropes pass straight through every knot (decision 051).
+// a whole — cross-sections through the centroid, each settled as a closed geodesic, the
+// straightest that cross cleanly knotted where they cross, so both ropes pass straight through
+// every knot (decision 051).
 void NetRepair::propose_cage(const NetState& current) {
   if (!scene_.surface) return;
   KeyLoopsOptions o;
@@ -286,22 +287,23 @@ void NetRepair::propose_cage(const NetState& current) {
                              : !current.unwritable.empty() ? current.unwritable
                                                            : "the tightened net would slide at one tension (" +
                                                                  std::to_string(current.tightened->stats.sliding_knots) + " knots)";
-  // Two starts: the cross-sections themselves, on the surface (each component a loop), and
-  // their convex hulls in their planes, round the whole object across its hollows.
-  std::vector<Polyline> on_surface;
-  for (const KeyLoop& l : sections.loops) on_surface.push_back(l.curve.points);
-  const std::pair<std::vector<Polyline>, std::string> starts[] = {
-      {on_surface, " cross-sections through the centroid normal to the principal axes"},
-      {principal_section_hulls(*scene_.surface), " loops round the object in its principal planes (the sections' hulls)"}};
-  for (const auto& [loops, what] : starts) {
-    if (loops.size() < 2) continue;
+  // Three starts, in turn, all through the centroid: the cross-sections normal to the principal
+  // axes (each component a loop), their convex hulls in their planes (round the whole object,
+  // across its hollows), and the sections and hulls of 13 planes; each time the cage takes the
+  // straightest loops that cross cleanly.
+  const std::pair<CageStarts, const char*> starts[] = {
+      {CageStarts::kPrincipalSections, " cross-sections through the centroid normal to the principal axes"},
+      {CageStarts::kPrincipalHulls, " loops round the object in its principal planes (the sections' hulls)"},
+      {CageStarts::kThirteenPlanes, " loops round the object in 13 planes through its centroid (sections and hulls)"}};
+  for (const auto& [which, what] : starts) {
     Proposal p;
     p.kind = Proposal::Kind::kCage;
     p.answers = Stage::kTighten;
     p.add_loops = sections.loops;
-    p.cage_starts = loops;
+    p.cage_starts = cage_loop_starts(*scene_.surface, which);
+    if (p.cage_starts.size() < 2) continue;
     p.reason = reason;
-    p.text = "make a cage of " + std::to_string(loops.size()) + what +
+    p.text = "make a cage of the straightest of " + std::to_string(p.cage_starts.size()) + what +
              ", each settled as a closed geodesic, knotted where they cross";
     queue_.push_back(std::move(p));
   }

@@ -140,7 +140,11 @@ json hoist_json(const HoistPlan& h, const Frame& frame) {
           {"reinforcement_rounds", h.reinforcement_rounds},
           {"reinforcement_tied_in", h.reinforcement_tied_in}};
   // With no pair that holds there is no plan: no lift point to give (the anchors' edges are −1).
-  if (plan_has_anchors(h)) out["lift_point"] = vec(frame.to_model(h.lift_point));
+  if (plan_has_anchors(h)) {
+    out["lift_point"] = vec(frame.to_model(h.lift_point));
+    out["gravity_direction"] = vec(-h.vertical);
+    out["tilt_deg"] = h.tilt_deg;
+  }
   if (h.loaded_shape)
     out["loaded_shape"] = {{"hook", vec(frame.to_model(h.loaded_hook))},
                            {"anchors", {vec(frame.to_model(h.loaded_anchors[0])), vec(frame.to_model(h.loaded_anchors[1]))}},
@@ -530,6 +534,8 @@ void read_net(const json& j, LoadedResult& out) {
 HoistPlan read_hoist(const json& h) {
   HoistPlan plan;
   if (h.contains("lift_point")) plan.lift_point = read_vec(h.at("lift_point"), "lift_point");
+  if (h.contains("gravity_direction")) plan.vertical = -read_vec(h.at("gravity_direction"), "gravity_direction").normalized();
+  plan.tilt_deg = h.value("tilt_deg", 0.0);
   plan.center_of_gravity = read_vec(h.at("center_of_gravity"), "center_of_gravity");
   plan.mass_kg = h.at("mass_kg").get<double>();
   for (int i = 0; i < 2; ++i) {
@@ -603,6 +609,7 @@ LoadedResult load_result_folder(const std::string& dir) {
     read_net(j, out);
     if (j.contains("hoist") && !j["hoist"].is_null()) {
       out.hoist = read_hoist(j["hoist"]);
+      if (!j["hoist"].contains("gravity_direction")) out.hoist->vertical = out.up.normalized();  // a level plan
       out.rope_diameter_m = out.hoist->material.diameter_m;
     } else if (j.contains("options") && j["options"].contains("rope_diameter_mm")) {
       out.rope_diameter_m = j["options"]["rope_diameter_mm"].get<double>() / 1000.0;

@@ -359,9 +359,14 @@ void check_hoist(Context& c) {
     return;
   }
   const Frame& fr = c.result.frame;
-  const Vec3 up = c.result.up.normalized();
+  // The plan's angles and balance are taken about the vertical the object hangs along.
+  const Vec3 up = h.vertical.normalized();
   const Vec3 lift = fr.to_unit(h.lift_point), cog = fr.to_unit(h.center_of_gravity);
   std::vector<std::string> problems;
+  const double tilt = std::acos(std::clamp(up.dot(c.result.up.normalized()), -1.0, 1.0));
+  if (!h.loaded_shape && std::abs(tilt * 180 / M_PI - h.tilt_deg) > c.opt.angle_tol * 180 / M_PI)
+    problems.push_back("the object hangs " + num(tilt * 180 / M_PI) + "° off level, not the " + num(h.tilt_deg) +
+                       "° written");
   const Vec3 plumb = (lift - cog) - (lift - cog).dot(up) * up;
   if (plumb.norm() > 1e-6) problems.push_back("lift point not above the centre of gravity");
   std::array<Vec3, 2> anchor;

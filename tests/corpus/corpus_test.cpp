@@ -20,6 +20,7 @@
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/frame.h"
 #include "ropenet/core/polyline.h"
+#include "ropenet/hoist/candidates.h"
 #include "ropenet/intake/repair.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
@@ -330,7 +331,8 @@ TEST_P(Corpus, AHoistPlanMeetsTheRiggingRulesAndCarriesTheWeight) {
   }
   const Frame& fr = result().frame;
   const UnitNet u = unit_net(result());
-  const Vec3 up = result().up.normalized();
+  const Vec3 up = h.vertical.normalized();  // the vertical the object hangs along
+  EXPECT_LE(std::acos(std::clamp(up.dot(result().up.normalized()), -1.0, 1.0)), CandidateOptions{}.max_tilt + 1e-9);
   const Vec3 lift = fr.to_unit(h.lift_point), cog = fr.to_unit(h.center_of_gravity);
   EXPECT_LE(((lift - cog) - (lift - cog).dot(up) * up).norm(), 1e-6) << "lift point above the centre of gravity";
   std::array<Vec3, 2> sling;

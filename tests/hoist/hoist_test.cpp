@@ -283,18 +283,70 @@ TEST(HoistPlan, EveryCandidatePairMeetsTheRiggingRules) {
     std::array<Vec3, 2> s;
     for (int i = 0; i < 2; ++i) {
       const Vec3 a = p.anchors[i].position;
-      EXPECT_GT((a - cog).dot(up), 0);
+      EXPECT_GT((a - cog).dot(p.up), 0);
       EXPECT_LE(squared_distance_to_polyline(a, r.net->edges[p.anchors[i].edge].polyline), 1e-18);
-      s[i] = (lift - a).normalized();
-      const double angle = std::asin(s[i].dot(up));
+      EXPECT_LE(std::acos(std::clamp(p.up.dot(up), -1.0, 1.0)), CandidateOptions{}.max_tilt + 1e-12);
+      s[i] = (p.lift - a).normalized();
+      const double angle = std::asin(s[i].dot(p.up));
       EXPECT_GE(angle, M_PI / 4 - 1e-12);
       EXPECT_LE(angle, M_PI / 3 + 1e-12);
-      EXPECT_FALSE(dist.tree().first_intersection(a + 2e-3 * s[i], lift).has_value());
+      EXPECT_FALSE(dist.tree().first_intersection(a + 2e-3 * s[i], p.lift).has_value());
     }
     const double apex = std::acos(s[0].dot(s[1]));
     EXPECT_GE(apex, M_PI / 3 - 1e-12);
     EXPECT_LE(apex, M_PI / 2 + 1e-12);
-    EXPECT_LE(std::abs(s[0].cross(s[1]).normalized().dot(up)), 1e-9);  // one vertical plane
+    EXPECT_LE(std::abs(s[0].cross(s[1]).normalized().dot(p.up)), 1e-9);  // one plane with the vertical
+  }
+}
+
+// A loop round a sphere in a vertical plane a little off its centre (as a cage's settled loop
+// may be): the vertical plane through any of its points and the plumb line meets it nowhere on
+// the far side, so no level pair exists. The object then hangs tilted, its centre of gravity in
+// the slings' plane: every pair's hook is on its own vertical, the anchors, the hook and the
+// centre of gravity are in one plane with it, and the tilt is the plane's offset seen from the
+// centre of gravity.
+TEST(HoistPlan, ALoopBesideThePlumbLineGivesPairsThatTiltTheObjectIntoTheSlingsPlane) {
+  const TriMesh sphere = uv_sphere(128);
+  const double r = 0.5 + 0.005, offset = 0.02, ring = std::sqrt(r * r - offset * offset);
+  RopeGraph net;
+  net.nodes = {Vec3(0, offset, ring), Vec3(0, offset, -ring)};
+  for (int side = 0; side < 2; ++side) {
+    RopeEdge e;
+    e.ends = {0, 1};
+    for (int i = 0; i <= 400; ++i) {
+      const double polar = M_PI * i / 400;
+      e.polyline.push_back(Vec3((side ? -1 : 1) * ring * std::sin(polar), offset, ring * std::cos(polar)));
+    }
+    net.edges.push_back(e);
+  }
+  const TriangleTree tree(sphere);
+  const Vec3 cog = Vec3::Zero(), up(0, 0, 1), lift(0, 0, 0.8);
+  CandidateOptions level_only;
+  level_only.max_tilt = 0;
+  EXPECT_TRUE(find_anchor_pairs(net, tree, cog, lift, up, level_only).pairs.empty());
+  const CandidateSet set = find_anchor_pairs(net, tree, cog, lift, up);
+  ASSERT_GT(set.pairs.size(), 0u);
+  for (const AnchorPair& p : set.pairs) {
+    EXPECT_GT(p.tilt, 0);
+    EXPECT_LE(p.tilt, CandidateOptions{}.max_tilt);
+    EXPECT_NEAR(std::acos(p.up.dot(up)), p.tilt, 1e-9);
+    EXPECT_NEAR((p.lift - cog).dot(p.up), (lift - cog).dot(up), 1e-9);   // as far from the centre of gravity
+    EXPECT_LE(((p.lift - cog) - (p.lift - cog).dot(p.up) * p.up).norm(), 1e-12);  // on its vertical
+    const Vec3 a = p.anchors[0].position, b = p.anchors[1].position;
+    const Vec3 normal = (a - cog).cross(b - cog).normalized();
+    EXPECT_LE(std::abs(normal.dot(p.up)), 1e-9);           // the vertical in the anchors' plane
+    EXPECT_LE(std::abs(normal.dot(p.lift - cog)), 1e-9);  // and the hook
+    // The tilt is the loop's offset seen from the centre of gravity across the slings' plane:
+    // no more than the offset over the lower anchor's height.
+    const double low = std::min(a.z(), b.z());
+    EXPECT_LE(p.tilt, std::atan(offset / low) + 1e-9);
+    for (int i = 0; i < 2; ++i) {
+      const Vec3 sling = (p.lift - p.anchors[i].position).normalized();
+      const double angle = std::asin(sling.dot(p.up));
+      EXPECT_GE(angle, M_PI / 4 - 1e-12);
+      EXPECT_LE(angle, M_PI / 3 + 1e-12);
+      EXPECT_FALSE(tree.first_intersection(p.anchors[i].position + 2e-3 * sling, p.lift).has_value());
+    }
   }
 }
 

@@ -124,7 +124,7 @@ TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {
   none.loops.loops.resize(1);  // one segmentation loop
   none.failure = "curve selection is infeasible";
   std::optional<Proposal> p = repair.next(none);
-  for (int cages = 0; p && p->kind == Proposal::Kind::kCage && cages < 2; ++cages) {  // the cages first (tested below), here no better
+  for (int cages = 0; p && p->kind == Proposal::Kind::kCage && cages < 3; ++cages) {  // the cages first (tested below), here no better
     EXPECT_FALSE(repair.judge(none, none, *p, 0.1));
     p = repair.next(none);
   }
@@ -168,7 +168,7 @@ TEST(Repair, ANetThatSlidesAtOneTensionIsChosenAgainAsTheShortestOnce) {
   EXPECT_TRUE(again.judge(slides, holds, q, 0.1));
 }
 
-TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsThenHulls) {
+TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHullsThenThirteenPlanes) {
   const TriMesh sphere = make_shape("sphere");
   const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
   NetRepair repair(scene, options(10));
@@ -195,6 +195,11 @@ TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsTh
   EXPECT_EQ(hulls.kind, Proposal::Kind::kCage);
   EXPECT_EQ(hulls.cage_starts.size(), 3u);
   EXPECT_FALSE(repair.judge(slides, cage_slides, hulls, 0.1));
+  const Proposal planes = *repair.next(slides);  // then from 13 planes: on a sphere, 13 great circles
+  EXPECT_EQ(planes.kind, Proposal::Kind::kCage);
+  EXPECT_EQ(planes.cage_starts.size(), 13u);
+  for (const Polyline& start : planes.cage_starts) EXPECT_NEAR(polyline_length(start), 2 * M_PI * 0.5, 0.05);
+  EXPECT_FALSE(repair.judge(slides, cage_slides, planes, 0.1));
   EXPECT_FALSE(repair.next(slides).has_value());  // once: nothing else for a net whose plan is not in question
   NetRepair again(scene, options(10));
   again.judge(slides, still, *again.next(slides), 0.1);

@@ -24,6 +24,12 @@ struct RopeMaterial {
 
 struct HoistPlan {
   Vec3 lift_point = Vec3::Zero();
+  /// The vertical the object hangs along from the anchors, in its own frame (unit), and the
+  /// hook (lift_point) is on it above the centre of gravity: the object's up, or up turned the
+  /// least way into the plane of the slings where that plane misses the plumb line (the object
+  /// hangs tilted by tilt_deg so that its centre of gravity is in that plane). Written as
+  /// gravity_direction, its opposite.
+  Vec3 vertical = Vec3::UnitZ();
   Vec3 center_of_gravity = Vec3::Zero();
   double mass_kg = 0;
   std::array<HoistAnchor, 2> anchors;
@@ -43,7 +49,9 @@ struct HoistPlan {
   bool loaded_shape = false;
   Vec3 loaded_hook = Vec3::Zero();
   std::array<Vec3, 2> loaded_anchors{Vec3::Zero(), Vec3::Zero()};
-  double tilt_deg = 0;  ///< see hanging_tilt
+  /// How far the object hangs from level: the angle between `vertical` and its up, or where
+  /// the statics is of the loaded shape, see hanging_tilt.
+  double tilt_deg = 0;
   /// The tilt with both slings cut to reach the lift point, where one was cut shorter to level
   /// the object (then tilt_deg is what is left); 0 if neither was.
   double unleveled_tilt_deg = 0;

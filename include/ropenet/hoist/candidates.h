@@ -23,6 +23,14 @@ struct AnchorPair {
   std::array<NetPoint, 2> anchors;
   std::array<double, 2> sling_angle{0, 0};  ///< each sling's angle to the horizontal, radians
   double apex_angle = 0;                    ///< angle between the slings at the lift point
+  /// The vertical the object hangs along from this pair, in the object's frame: a hook balances
+  /// two slings only in their own plane, and the object turns until its centre of gravity is
+  /// in that plane too. The object's up where the pair is in one vertical plane with the plumb
+  /// line; else up turned the least way into the plane through the anchors and the centre of
+  /// gravity. The angles above are measured from it, and the hook (`lift`) is on it.
+  Vec3 up = Vec3::UnitZ();
+  Vec3 lift = Vec3::Zero();
+  double tilt = 0;  ///< angle between `up` and the object's up, radians
 };
 
 struct CandidateOptions {
@@ -30,6 +38,9 @@ struct CandidateOptions {
   double end_margin = 0.02;       ///< no anchor this close (arc length) to a knot
   double min_sling_angle = M_PI / 4, max_sling_angle = M_PI / 3;
   double min_apex_angle = M_PI / 3, max_apex_angle = M_PI / 2;
+  /// The most a pair may tilt the object from level as it hangs (a lift-plan tolerance, not a
+  /// standard's figure): past it the pair is not offered.
+  double max_tilt = 5 * M_PI / 180;
 };
 
 struct CandidateSet {
@@ -38,10 +49,15 @@ struct CandidateSet {
   std::vector<AnchorPair> pairs;
 };
 
-/// The bridle's geometry. Knots are candidates too (a sling tied to a knot). A pair's anchors and the plumb line must lie in one vertical plane,
-/// or the hook cannot balance with two slings; each sampled anchor therefore takes as partners
-/// the exact points where the net crosses the vertical plane through it and the plumb line, on
-/// the far side (so every pair is found once, from the anchor on one half of the compass).
+/// The bridle's geometry. Knots are candidates too (a sling tied to a knot). A hook balances two
+/// slings only in their own plane, and the object hangs with its centre of gravity in it. Each
+/// sampled anchor therefore takes as partners the exact points where the net crosses the
+/// vertical plane through it and the plumb line, on the far side (the object hangs level; every
+/// pair is found once, from the anchor on one half of the compass), and on every edge that does
+/// not cross that plane the anchor whose pair tilts the object least, if within max_tilt (a
+/// rope that runs in the plane, or beside it: a loop round the object that misses the plumb
+/// line). Such a pair's hook is at the lift point's distance from the centre of gravity along
+/// its tilted vertical.
 CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object, const Vec3& center_of_gravity,
                                const Vec3& lift_point, const Vec3& up, const CandidateOptions& options = {});
 

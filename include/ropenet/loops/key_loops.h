@@ -29,10 +29,20 @@ KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& opt
 /// rules add (docs/method/loops.md). The repair makes a net around these where the key loops
 /// gave none.
 KeyLoopsResult fallback_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options = {});
-/// The convex hull, in its plane, of each of the three cross-sections through the centroid
-/// normal to the principal axes (closed: first point repeated last): a rope's start round the
-/// whole object in that plane, across its hollows (the cage's loops, network/cage_net.h).
-std::vector<Polyline> principal_section_hulls(const TriMesh& mesh);
+/// Which starts the cage is tried from (docs/decisions/051).
+enum class CageStarts {
+  kPrincipalSections,  ///< the cross-sections through the centroid normal to the principal axes
+  kPrincipalHulls,     ///< the convex hull of each in its plane: round the whole object, across its hollows
+  /// Through the centroid normal to the principal axes, to the diagonals of their planes and to
+  /// those of their cube (13 planes, for where the inertia is round and the axes arbitrary):
+  /// each section where it is one closed curve, and its hull where that is not the same loop.
+  kThirteenPlanes,
+};
+/// The cage's starts (closed polylines, first point repeated last): the planes are through the
+/// surface's centroid, their normals from its principal axes. (Through the centre of gravity
+/// instead, the sections settled into cages that held less often; a loop beside the plumb line
+/// still gives slings a pair, the object hanging a little tilted.)
+std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which);
 /// The same from an SDF already computed (only the clustering or the loop rules change).
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options = {});

@@ -4,6 +4,7 @@
 // net balances at one tension wherever its loops are straight.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -18,19 +19,29 @@ namespace ropenet {
 struct CageOptions {
   ClosedGeodesicOptions geodesic;  ///< how each loop is settled (clearance, spacing, reach)
   double knot_size = 0.03;         ///< no two knots closer than two of these (unit frame)
+  /// A loop enters only if its largest pull, once settled, is at most this (of the tension).
+  /// None is kept out by default: the edges between knots are shortened again when the cage is
+  /// tightened, so only a loop's bend at its knots counts, and a loop that stalls with a pull
+  /// where no knot will be (a sharp edge crossed aslant) may still make a cage that holds.
+  double admit_pull = INFINITY;
+  /// At most this many loops: three, like a parcel's ribbons (each pair crosses twice: six
+  /// knots), the fewest that hold on every side.
+  int max_loops = 3;
 };
 
 struct CageResult {
   RopeGraph graph;                   ///< rotation filled, circuit empty; empty if no net
   std::vector<ClosedGeodesicResult> loops;  ///< each loop as settled
-  int loops_in_net = 0;              ///< loops that cross another (the others are left out)
+  int loops_in_net = 0;              ///< loops in the cage (the others are left out)
   std::string why_not;               ///< why there is no net, if there is none
 };
 
 /// The cage around `starts` (closed polylines near the surface): each settled as a closed
-/// geodesic, those crossing no other left out, knots at the crossings. No net (`why_not`) if a
-/// loop does not settle or crosses itself, two crossings lie within two knot sizes, two loops
-/// touch without crossing, or the loops that cross fall apart into several nets.
+/// geodesic; of those straight to `admit_pull` that do not cross themselves, straightest first,
+/// each joins the cage if it crosses a loop already in it and fits (its crossings two knot sizes
+/// from every other crossing, no touch away from them), up to `max_loops`; knots at the
+/// crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
+/// cross cleanly at two places.
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options);
 
 /// Two edges of `net` whose ropes come within `radius` of each other farther than `knot_size`
