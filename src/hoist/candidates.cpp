@@ -182,11 +182,14 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
     const Vec3 side = horizontal.normalized();
     const Vec3 m = f.up.cross(side);
     std::vector<bool> crossed(net.num_edges(), false);
-    for (const NetPoint& b : plane_crossings(net, cog, m, side)) {
-      crossed[b.edge] = true;
-      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], b, length[b.edge], rules.level()))
+    // An edge whose crossing makes a pair is done; one whose crossings do not qualify (too near a
+    // knot, slings out of range: a rope in the plumb plane crosses it anywhere, by rounding) may
+    // still give a pair beside the plane.
+    for (const NetPoint& b : plane_crossings(net, cog, m, side))
+      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], b, length[b.edge], rules.level())) {
+        crossed[b.edge] = true;
         set.pairs.push_back(*p);
-    }
+      }
     // Edges beside the plane: the partner that tilts the object least, the slings' angles as
     // even as may be among partners that tilt it alike (a tenth of a degree of tilt is worth a
     // degree of difference between the slings).

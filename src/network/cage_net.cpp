@@ -110,20 +110,31 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   // Greedy: each admitted loop joins if it crosses a loop already in the cage, cleanly (it fits),
   // up to max_loops. A loop beside one already in (the same closed geodesic from another start)
   // touches it without crossing and stays out.
+  // Passes until none joins: a loop that crosses none of the cage yet may cross a later one (a
+  // torus's tube loop crosses the equators, not the other tube loops).
   std::vector<int> chosen;
   std::vector<Crossing> all;
-  for (int l : admitted) {
-    if (static_cast<int>(chosen.size()) >= options.max_loops) break;
-    LoopPair added;
-    for (int c : chosen) {
-      LoopPair p = crossings_of(distance, out.loops[c].loop, out.loops[l].loop, c, l, touch, options.knot_size);
-      added.crossings.insert(added.crossings.end(), p.crossings.begin(), p.crossings.end());
-      added.touches.insert(added.touches.end(), p.touches.begin(), p.touches.end());
+  std::vector<char> in(nl, 0), refused(nl, 0);
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (int l : admitted) {
+      if (in[l] || refused[l] || static_cast<int>(chosen.size()) >= options.max_loops) continue;
+      LoopPair added;
+      for (int c : chosen) {
+        LoopPair p = crossings_of(distance, out.loops[c].loop, out.loops[l].loop, c, l, touch, options.knot_size);
+        added.crossings.insert(added.crossings.end(), p.crossings.begin(), p.crossings.end());
+        added.touches.insert(added.touches.end(), p.touches.begin(), p.touches.end());
+      }
+      if (!chosen.empty() && added.crossings.empty()) continue;  // perhaps in a later pass
+      if (!fits(added, all, options.knot_size)) {
+        refused[l] = 1;  // a cage that grows only gets more crossings to keep clear of
+        continue;
+      }
+      chosen.push_back(l);
+      in[l] = 1;
+      joined = true;
+      all.insert(all.end(), added.crossings.begin(), added.crossings.end());
     }
-    if (!chosen.empty() && added.crossings.empty()) continue;
-    if (!fits(added, all, options.knot_size)) continue;
-    chosen.push_back(l);
-    all.insert(all.end(), added.crossings.begin(), added.crossings.end());
   }
   out.loops_in_net = static_cast<int>(chosen.size());
   // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.

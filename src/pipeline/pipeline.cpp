@@ -71,6 +71,7 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
   next.shortest = current.shortest;
   next.cage = current.cage;
   next.cage_starts = current.cage_starts;
+  next.cage_max_loops = current.cage_max_loops;
   for (const auto& [stage, seconds] : current.stage_seconds)
     if (static_cast<int>(stage) < static_cast<int>(p.first_stage())) next.stage_seconds.emplace_back(stage, seconds);
   switch (p.kind) {
@@ -95,6 +96,7 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
       next.reselections = 0;
       next.cage = true;
       next.cage_starts = p.cage_starts;
+      next.cage_max_loops = p.cage_max_loops;
       break;
     case Proposal::Kind::kRemakeAround:
       if (p.replace_loops) {

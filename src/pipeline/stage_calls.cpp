@@ -217,6 +217,7 @@ SelectResult call_cage(const IntakeResult& intake, const NetState& net, const Ru
   co.knot_size = kKnotSizeRadii * co.geodesic.clearance;
   co.geodesic.reach = co.knot_size;
   co.geodesic.tol = 0.25 * TightenOptions{}.residual_tol;
+  if (net.cage_max_loops > 0) co.max_loops = net.cage_max_loops;
   std::vector<Polyline> starts = net.cage_starts;
   for (const KeyLoop& l : net.loops.loops)
     if (l.source == LoopSource::kReinforcement) starts.push_back(l.curve.points);

@@ -290,7 +290,8 @@ void NetRepair::propose_cage(const NetState& current) {
   // Three starts, in turn, all through the centroid: the cross-sections normal to the principal
   // axes (each component a loop), their convex hulls in their planes (round the whole object,
   // across its hollows), and the sections and hulls of 13 planes; each time the cage takes the
-  // straightest loops that cross cleanly.
+  // straightest loops that cross cleanly (of the 13 planes', at most three: the same few closed
+  // geodesics come from many starts, and more would only add knots).
   const std::pair<CageStarts, const char*> starts[] = {
       {CageStarts::kPrincipalSections, " cross-sections through the centroid normal to the principal axes"},
       {CageStarts::kPrincipalHulls, " loops round the object in its principal planes (the sections' hulls)"},
@@ -301,6 +302,7 @@ void NetRepair::propose_cage(const NetState& current) {
     p.answers = Stage::kTighten;
     p.add_loops = sections.loops;
     p.cage_starts = cage_loop_starts(*scene_.surface, which);
+    if (which == CageStarts::kThirteenPlanes) p.cage_max_loops = 3;
     if (p.cage_starts.size() < 2) continue;
     p.reason = reason;
     p.text = "make a cage of the straightest of " + std::to_string(p.cage_starts.size()) + what +

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,9 +25,10 @@ struct CageOptions {
   /// tightened, so only a loop's bend at its knots counts, and a loop that stalls with a pull
   /// where no knot will be (a sharp edge crossed aslant) may still make a cage that holds.
   double admit_pull = INFINITY;
-  /// At most this many loops: three, like a parcel's ribbons (each pair crosses twice: six
-  /// knots), the fewest that hold on every side.
-  int max_loops = 3;
+  /// At most this many loops (the repair asks three of the 13 planes' starts: like a parcel's
+  /// ribbons, each pair crossing twice; the principal planes' sections may give more, a torus's
+  /// four tube loops and two equators).
+  int max_loops = std::numeric_limits<int>::max();
 };
 
 struct CageResult {

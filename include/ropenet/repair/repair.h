@@ -46,6 +46,7 @@ struct NetState {
   bool shortest = false;              ///< selected as the shortest net (SelectOptions::minimize_length), not the longest
   bool cage = false;                  ///< a cage (network/cage_net.h), tightened at one tension
   std::vector<Polyline> cage_starts;  ///< the cage's loops as they start (its reinforcement loops are added)
+  int cage_max_loops = 0;             ///< at most this many of them in the cage (0: as many as fit)
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
@@ -75,6 +76,7 @@ struct Proposal {
   std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops; kCage: its loops
   bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
   std::vector<Polyline> cage_starts;  ///< kCage: the loops the cage starts from (round the whole object)
+  int cage_max_loops = 0;             ///< kCage: at most this many loops in the cage (0: as many as fit)
   std::string reason;                 ///< what is wrong with the current net
   std::string text;                   ///< what the try changes, for a person
   Stage first_stage() const;
