@@ -172,34 +172,35 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
     const Vec3 horizontal = offset - offset.dot(f.up) * f.up;
     return std::atan2(horizontal.dot(f.y), horizontal.dot(f.x));
   };
-  for (const NetPoint& a : set.anchors) {
+  // The level pairs: each anchor on one half of the compass (angle in [0, π)) with the points
+  // where the net crosses the vertical plane through it and the plumb line, on the far side.
+  const auto side_of = [&](const NetPoint& a) -> std::optional<Vec3> {
     const Vec3 offset = a.position - cog;
     const Vec3 horizontal = offset - offset.dot(f.up) * f.up;
-    if (horizontal.norm() < 1e-9) continue;
-    // One half of the compass (angle in [0, π)) picks; the partner lies on the other half.
     const double bearing = bearing_of(a.position);
-    if (bearing < 0 || bearing >= M_PI) continue;
-    const Vec3 side = horizontal.normalized();
-    const Vec3 m = f.up.cross(side);
-    std::vector<bool> crossed(net.num_edges(), false);
-    // An edge whose crossing makes a pair is done; one whose crossings do not qualify (too near a
-    // knot, slings out of range: a rope in the plumb plane crosses it anywhere, by rounding) may
-    // still give a pair beside the plane.
-    for (const NetPoint& b : plane_crossings(net, cog, m, side))
-      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], b, length[b.edge], rules.level())) {
-        crossed[b.edge] = true;
+    if (horizontal.norm() < 1e-9 || bearing < 0 || bearing >= M_PI) return std::nullopt;
+    return Vec3(horizontal.normalized());
+  };
+  for (const NetPoint& a : set.anchors) {
+    const std::optional<Vec3> side = side_of(a);
+    if (!side) continue;
+    for (const NetPoint& b : plane_crossings(net, cog, f.up.cross(*side), *side))
+      if (std::optional<AnchorPair> p = rules.pair(a, length[a.edge], b, length[b.edge], rules.level()))
         set.pairs.push_back(*p);
-      }
-    // Edges beside the plane: the partner that tilts the object least, the slings' angles as
-    // even as may be among partners that tilt it alike (a tenth of a degree of tilt is worth a
-    // degree of difference between the slings).
+  }
+  if (!set.pairs.empty()) return set;  // the object hangs level
+  // None: on each edge, the partner that tilts the object least, the slings' angles as even as
+  // may be among partners that tilt it alike (a tenth of a degree of tilt is worth a degree of
+  // difference between the slings).
+  for (const NetPoint& a : set.anchors) {
+    const std::optional<Vec3> side = side_of(a);
+    if (!side) continue;
     const double angle_a = Rules::sling_angle(a.position, rules.level());
     for (int e = 0; e < net.num_edges(); ++e) {
-      if (crossed[e]) continue;
       const NetPoint* best = nullptr;
       double best_cost = INFINITY;
       for (const NetPoint* b : anchors_on[e]) {
-        if ((b->position - cog).dot(side) >= 0) continue;
+        if ((b->position - cog).dot(*side) >= 0) continue;
         const double be = bearing_of(b->position);
         if (be >= 0 && be < M_PI) continue;  // found from b's side
         const double tilt = rules.tilt_of(a.position, b->position);

@@ -236,9 +236,10 @@ struct TightenedModel {
   }
 };
 
-// |Σ slings + weight| at the hook of a plan on a found form, along its loaded slings.
-double hook_imbalance(const HoistPlan& plan, const Vec3& up) {
-  Vec3 force = plan.mass_kg * kGravity * up.normalized();
+// |Σ slings + weight| at the hook of a plan on a found form, along its loaded slings, the weight
+// along the plan's own vertical.
+double hook_imbalance(const HoistPlan& plan) {
+  Vec3 force = plan.mass_kg * kGravity * plan.vertical.normalized();
   for (int i = 0; i < 2; ++i) force += plan.sling_tension_n[i] * (plan.loaded_anchors[i] - plan.loaded_hook).normalized();
   return force.norm();
 }
@@ -301,7 +302,7 @@ TEST(FormFinding, TheBestPairsAreJudgedOnTheirLoadedShape) {
   EXPECT_TRUE(plans[1].stats.chosen_form_found);
   // The slings are tied to a hook that the weight pulls up: it balances along them as loaded.
   EXPECT_TRUE(plans[1].plan.loaded_shape);
-  EXPECT_LE(hook_imbalance(plans[1].plan, model.run.intake.up), 1e-6 * 100 * kGravity);
+  EXPECT_LE(hook_imbalance(plans[1].plan), 1e-6 * 100 * kGravity);
   EXPECT_EQ(plans[1].stats.feasible_pairs, plans[0].stats.feasible_pairs);  // judged again, not added
 }
 
@@ -328,12 +329,12 @@ TEST(FormFinding, ABoxHoldsOnceItsNetSlides) {
   EXPECT_TRUE(slid.stats.chosen_slid);
   EXPECT_TRUE(slid.plan.loaded_shape);
   EXPECT_LE(slid.stats.max_knot_residual, 1e-6);
-  EXPECT_LE(hook_imbalance(slid.plan, model.run.intake.up), 1e-6 * 100 * kGravity);
+  EXPECT_LE(hook_imbalance(slid.plan), 1e-6 * 100 * kGravity);
   EXPECT_GT(slid.plan.tilt_deg, 0);
   EXPECT_LT(slid.plan.tilt_deg, 10);
   EXPECT_GT(slid.plan.unleveled_tilt_deg, slid.plan.tilt_deg);  // leveled
   const HoistPlan& p = slid.plan;
-  const Vec3 up = model.run.intake.up.normalized();
+  const Vec3 up = p.vertical.normalized();
   Vec3 across = p.loaded_anchors[0] - p.loaded_anchors[1];
   across = (across - across.dot(up) * up).normalized();
   EXPECT_LE(std::abs((p.loaded_hook - p.center_of_gravity).dot(across)), 1e-3);  // in the plumb plane
@@ -367,7 +368,7 @@ TEST(FormFinding, WhereTheFirstSlidesFailTheNextAreSlidUntilOneHolds) {
   EXPECT_TRUE(more.stats.chosen_slid);
   EXPECT_TRUE(more.plan.valid);
   EXPECT_LE(more.stats.max_knot_residual, 1e-6);
-  EXPECT_LE(hook_imbalance(more.plan, model.run.intake.up), 1e-6 * 100 * kGravity);
+  EXPECT_LE(hook_imbalance(more.plan), 1e-6 * 100 * kGravity);
 }
 
 }  // namespace

@@ -53,10 +53,10 @@ struct CandidateSet {
 /// slings only in their own plane, and the object hangs with its centre of gravity in it. Each
 /// sampled anchor therefore takes as partners the exact points where the net crosses the
 /// vertical plane through it and the plumb line, on the far side (the object hangs level; every
-/// pair is found once, from the anchor on one half of the compass), and on every edge that does
-/// not cross that plane the anchor whose pair tilts the object least, if within max_tilt (a
-/// rope that runs in the plane, or beside it: a loop round the object that misses the plumb
-/// line). Such a pair's hook is at the lift point's distance from the centre of gravity along
+/// pair is found once, from the anchor on one half of the compass). Where that gives no pair at
+/// all, each anchor takes on every edge the partner whose pair tilts the object least, if within
+/// max_tilt (a rope that runs in the plane, or beside it: a loop round the object that misses
+/// the plumb line): a level lift where there is one. Such a pair's hook is at the lift point's distance from the centre of gravity along
 /// its tilted vertical.
 CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object, const Vec3& center_of_gravity,
                                const Vec3& lift_point, const Vec3& up, const CandidateOptions& options = {});
