@@ -164,8 +164,6 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
   set.samples = static_cast<int>(samples.size());
   for (const NetPoint& p : samples)
     if (rules.qualifies(p, length[p.edge], rules.level())) set.anchors.push_back(p);
-  std::vector<std::vector<const NetPoint*>> anchors_on(net.num_edges());
-  for (const NetPoint& p : set.anchors) anchors_on[p.edge].push_back(&p);
 
   const auto bearing_of = [&](const Vec3& p) {
     const Vec3 offset = p - cog;
@@ -189,6 +187,8 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
         set.pairs.push_back(*p);
   }
   if (!set.pairs.empty()) return set;  // the object hangs level
+  std::vector<std::vector<const NetPoint*>> anchors_on(net.num_edges());
+  for (const NetPoint& p : set.anchors) anchors_on[p.edge].push_back(&p);
   // None: on each edge, the partner that tilts the object least, the slings' angles as even as
   // may be among partners that tilt it alike (a tenth of a degree of tilt is worth a degree of
   // difference between the slings).
