@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ropenet/core/contact_cone.h"
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/shortest_rope.h"
 
@@ -166,22 +167,44 @@ double max_loop_pull(const SurfaceDistance& distance, const Polyline& loop, doub
     }
     return loop[k];
   };
-  // The surface under the rope within `reach` may push along any of its normals there (the
-  // knot verdict's contact model, tighten/knot_balance.h): the normals at the point and at
-  // `reach` either side, and their mean.
+  // The normal of every rope point pressed on the surface (within `contact`); the rope within
+  // `reach` of point i may be pushed along any non-negative mix of those (the surface pushes
+  // wherever the rope lies on it: over a sharp edge, along every normal of its rounded offset).
+  std::vector<Vec3> normal(n);
+  std::vector<char> pressed(n);
+  for (int i = 0; i < n; ++i) {
+    const SurfaceDistance::Query q = distance.query(loop[i]);
+    pressed[i] = q.signed_distance <= contact;
+    if (pressed[i]) normal[i] = offset_normal(q, loop[i]);
+  }
   double worst = 0;
+  std::vector<Vec3> under;
   for (int i = 0; i < n; ++i) {
     const Vec3 ahead = along(i, 1), behind = along(i, -1);
     const Vec3 pull = unit(ahead - loop[i]) + unit(behind - loop[i]);
-    std::vector<Vec3> normals;
-    for (const Vec3& x : {loop[i], ahead, behind}) {
+    under.clear();
+    const auto add = [&](int k) {
+      if (!pressed[k]) return;
+      for (const Vec3& u : under)
+        if (u.dot(normal[k]) > 1 - 1e-9) return;  // the same push
+      under.push_back(normal[k]);
+    };
+    add(i);
+    for (const Vec3& x : {ahead, behind}) {  // where the pull is read
       const SurfaceDistance::Query q = distance.query(x);
-      if (q.signed_distance <= contact) normals.push_back(offset_normal(q, x));
+      if (q.signed_distance <= contact) under.push_back(offset_normal(q, x));
     }
-    if (normals.size() > 1) normals.push_back(unit(normals[0] + normals[1] + (normals.size() > 2 ? normals[2] : Vec3::Zero())));
-    double left = pull.norm();
-    for (const Vec3& normal : normals) left = std::min(left, (pull - std::min(0.0, pull.dot(normal)) * normal).norm());
-    worst = std::max(worst, left);
+    for (int dir : {1, -1}) {
+      double walked = 0;
+      for (int k = i, guard = 0; guard < n; ++guard) {
+        const int next = (k + dir + n) % n;
+        walked += seg[dir > 0 ? k : next];
+        if (walked > reach) break;
+        add(next);
+        k = next;
+      }
+    }
+    worst = std::max(worst, push_in_cone(pull, under).leftover.norm());
   }
   return worst;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/shortest_rope.h"
@@ -107,43 +108,67 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
       admitted.push_back(l);
   std::stable_sort(admitted.begin(), admitted.end(),
                    [&](int a, int b) { return out.loops[a].max_pull < out.loops[b].max_pull; });
-  // Greedy: each admitted loop joins if it crosses a loop already in the cage, cleanly (it fits),
-  // up to max_loops. A loop beside one already in (the same closed geodesic from another start)
-  // touches it without crossing and stays out.
-  // Passes until none joins: a loop that crosses none of the cage yet may cross a later one (a
-  // torus's tube loop crosses the equators, not the other tube loops).
-  std::vector<int> chosen;
-  std::vector<Crossing> all;
-  std::vector<char> in(nl, 0), refused(nl, 0);
-  for (bool joined = true; joined;) {
-    joined = false;
-    for (int l : admitted) {
-      if (in[l] || refused[l] || static_cast<int>(chosen.size()) >= options.max_loops) continue;
-      LoopPair added;
-      for (int c : chosen) {
-        LoopPair p = crossings_of(distance, out.loops[c].loop, out.loops[l].loop, c, l, touch, options.knot_size);
-        added.crossings.insert(added.crossings.end(), p.crossings.begin(), p.crossings.end());
-        added.touches.insert(added.touches.end(), p.touches.begin(), p.touches.end());
+  // Each pair's crossings, found once (the cage is grown from several seeds).
+  std::map<std::pair<int, int>, LoopPair> pairs;
+  const auto pair_of = [&](int a, int b) -> const LoopPair& {
+    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+    auto it = pairs.find(key);
+    if (it == pairs.end())
+      it = pairs.emplace(key, crossings_of(distance, out.loops[key.first].loop, out.loops[key.second].loop, key.first,
+                                           key.second, touch, options.knot_size))
+               .first;
+    return it->second;
+  };
+  // Greedy from a seed: each admitted loop joins if it crosses a loop already in the cage,
+  // cleanly (it fits), up to max_loops. A loop beside one already in (the same closed geodesic
+  // from another start) touches it without crossing and stays out. Passes until none joins: a
+  // loop that crosses none of the cage yet may cross a later one (a torus's tube loop crosses the
+  // equators, not the other tube loops).
+  const auto grow = [&](int seed) {
+    std::vector<int> chosen = {seed};
+    std::vector<Crossing> all;
+    std::vector<char> in(nl, 0), refused(nl, 0);
+    in[seed] = 1;
+    for (bool joined = true; joined;) {
+      joined = false;
+      for (int l : admitted) {
+        if (in[l] || refused[l] || static_cast<int>(chosen.size()) >= options.max_loops) continue;
+        LoopPair added;
+        for (int c : chosen) {
+          const LoopPair& p = pair_of(c, l);
+          added.crossings.insert(added.crossings.end(), p.crossings.begin(), p.crossings.end());
+          added.touches.insert(added.touches.end(), p.touches.begin(), p.touches.end());
+        }
+        if (added.crossings.empty()) continue;  // perhaps in a later pass
+        if (!fits(added, all, options.knot_size)) {
+          refused[l] = 1;  // a cage that grows only gets more crossings to keep clear of
+          continue;
+        }
+        chosen.push_back(l);
+        in[l] = 1;
+        joined = true;
+        all.insert(all.end(), added.crossings.begin(), added.crossings.end());
       }
-      if (!chosen.empty() && added.crossings.empty()) continue;  // perhaps in a later pass
-      if (!fits(added, all, options.knot_size)) {
-        refused[l] = 1;  // a cage that grows only gets more crossings to keep clear of
-        continue;
-      }
-      chosen.push_back(l);
-      in[l] = 1;
-      joined = true;
-      all.insert(all.end(), added.crossings.begin(), added.crossings.end());
     }
+    return chosen;
+  };
+  // Seeded by each loop in turn, straightest first; the cage of the most loops wins (ties: the
+  // straighter seed). Seeded by the straightest alone, a loop that no other can cross cleanly
+  // (a dumbbell's bar loop, whose crossings are too close together) would be the whole cage.
+  std::vector<int> chosen;
+  for (int seed : admitted) {
+    std::vector<int> grown = grow(seed);
+    if (grown.size() > chosen.size()) chosen = std::move(grown);
+    if (static_cast<int>(chosen.size()) >= std::min(options.max_loops, static_cast<int>(admitted.size()))) break;
   }
+  if (chosen.size() < 2) chosen.clear();
   out.loops_in_net = static_cast<int>(chosen.size());
   // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.
   std::sort(chosen.begin(), chosen.end());
-  all.clear();
+  std::vector<Crossing> all;
   for (size_t i = 0; i < chosen.size(); ++i)
     for (size_t j = i + 1; j < chosen.size(); ++j) {
-      const LoopPair p = crossings_of(distance, out.loops[chosen[i]].loop, out.loops[chosen[j]].loop, chosen[i],
-                                      chosen[j], touch, options.knot_size);
+      const LoopPair& p = pair_of(chosen[i], chosen[j]);
       all.insert(all.end(), p.crossings.begin(), p.crossings.end());
     }
   if (admitted.size() < 2) {

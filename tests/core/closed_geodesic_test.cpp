@@ -99,5 +99,48 @@ TEST(ClosedGeodesic, TheLoopPullOfAGreatCircleIsNearlyNothingAndOfASmallCircleIt
   EXPECT_NEAR(pull, 0.06 * std::tan(M_PI / 6) / 0.51, 0.015);
 }
 
+TriMesh unit_cube() {
+  const TriMesh cube = make_shape("cube");
+  return to_unit_frame(cube, frame_of_box(bounding_box(cube)));  // [-0.5, 0.5]^3, sharp edges
+}
+
+// The belt round a box's four sides at height z, on the rope's clearance (its corners rounded).
+Polyline belt(const SurfaceDistance& distance, double z, double tilt) {
+  Polyline loop;
+  for (int i = 0; i < 400; ++i) {
+    const double phi = 2 * M_PI * i / 400;
+    Vec3 p(std::cos(phi), std::sin(phi), 0);
+    p /= p.cwiseAbs().maxCoeff();  // on the square of half-side 1
+    p *= 0.5;
+    p.z() = z + tilt * p.x();
+    loop.push_back(onto_offset(distance, p, 0.01));
+  }
+  loop.push_back(loop.front());
+  return loop;
+}
+
+TEST(ClosedGeodesic, ABeltRoundABoxPullsNothingWhereItBendsOverTheSharpEdges) {
+  // Over an edge the rope lies on the offset's rounded cylinder: the surface pushes along every
+  // normal there, so a straight belt balances at its corners as on its faces.
+  const TriMesh mesh = unit_cube();
+  const SurfaceDistance distance(mesh);
+  EXPECT_LT(max_loop_pull(distance, belt(distance, 0.1, 0), 0.06, 0.0101), 0.01);
+  // A belt that climbs the front face and drops down the back bends sideways at the side faces'
+  // edges: there it pulls, by about the kink of its path unfolded.
+  EXPECT_GT(max_loop_pull(distance, belt(distance, 0.1, 0.3), 0.06, 0.0101), 0.1);
+}
+
+TEST(ClosedGeodesic, ALoopCrossingABoxsSharpEdgesAslantSettlesStraight) {
+  const TriMesh mesh = unit_cube();
+  const SurfaceDistance distance(mesh);
+  ClosedGeodesicOptions o = options_for_tests();
+  const ClosedGeodesicResult r = closed_geodesic_near(distance, belt(distance, 0.1, 0.3), o);
+  EXPECT_TRUE(r.settled) << r.max_pull;
+  EXPECT_LE(r.max_pull, o.tol);
+  for (const Vec3& p : r.loop) EXPECT_GE(distance.query(p).signed_distance, 0.01 - 1e-6);
+  // No shorter than the box's girth (a loop round it, at the clearance).
+  EXPECT_GT(r.length, 4.0);
+}
+
 }  // namespace
 }  // namespace ropenet

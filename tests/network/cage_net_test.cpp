@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "ropenet/core/frame.h"
+#include "ropenet/core/polyline.h"
 #include "ropenet/intake/shapes.h"
+#include "ropenet/loops/key_loops.h"
 #include "ropenet/network/cage_net.h"
 #include "ropenet/tighten/tighten.h"
 
@@ -82,6 +84,26 @@ TEST(CageNet, ALoopThatCrossesNoOtherIsLeftOut) {
   EXPECT_EQ(cage.loops_in_net, 2);
   EXPECT_EQ(cage.graph.num_nodes(), 2);
   EXPECT_EQ(cage.graph.num_edges(), 4);
+}
+
+TEST(CageNet, TheStraightestLoopDoesNotKeepOutACageItCannotJoin) {
+  // A dumbbell's principal sections: the loop round its bar is the straightest, but any loop
+  // crossing it crosses it twice a bar's width apart, closer than two knots; the two loops
+  // along the dumbbell cross cleanly at its ends.
+  const TriMesh shape = make_shape("dumbbell");
+  const TriMesh mesh = to_unit_frame(shape, frame_of_box(bounding_box(shape)));
+  const SurfaceDistance distance(mesh);
+  CageOptions o = cage_options();
+  o.geodesic.clearance = 0.005;
+  o.geodesic.spacing = mean_edge_length(mesh);
+  o.geodesic.reach = o.knot_size = 0.05;
+  o.geodesic.tol = 0.005;
+  const CageResult cage = cage_net(distance, cage_loop_starts(mesh, CageStarts::kPrincipalSections), o);
+  ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
+  EXPECT_EQ(cage.loops_in_net, 2);
+  for (const Vec3& a : cage.graph.nodes)
+    for (const Vec3& b : cage.graph.nodes)
+      if (a != b) EXPECT_GE((a - b).norm(), 2 * o.knot_size);
 }
 
 TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {

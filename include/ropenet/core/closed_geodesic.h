@@ -37,8 +37,9 @@ ClosedGeodesicResult closed_geodesic_near(const SurfaceDistance& distance, const
                                           const ClosedGeodesicOptions& options);
 
 /// The largest one-tension pull at a point of a closed loop (first point repeated last), each
-/// read with the rope's directions at `reach` either side, the surface's push taken off where the
-/// rope presses on it within `contact` of the object.
+/// read with the rope's directions at `reach` either side, less the surface's push: any
+/// non-negative mix of the normals at the rope points within `reach` that press on it (within
+/// `contact` of the object).
 double max_loop_pull(const SurfaceDistance& distance, const Polyline& loop, double reach, double contact);
 
 }  // namespace ropenet

@@ -39,10 +39,11 @@ struct CageResult {
 };
 
 /// The cage around `starts` (closed polylines near the surface): each settled as a closed
-/// geodesic; of those straight to `admit_pull` that do not cross themselves, straightest first,
-/// each joins the cage if it crosses a loop already in it and fits (its crossings two knot sizes
-/// from every other crossing, no touch away from them), up to `max_loops`; knots at the
-/// crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
+/// geodesic; of those straight to `admit_pull` that do not cross themselves, the cage is grown
+/// from each as a seed in turn (straightest first): a loop joins if it crosses a loop already in
+/// it and fits (its crossings two knot sizes from every other crossing, no touch away from
+/// them), up to `max_loops`; the cage of the most loops is kept (ties: the straighter seed);
+/// knots at its crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
 /// cross cleanly at two places.
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options);
 
