@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ropenet/core/contact_cone.h"
+
 namespace ropenet {
 namespace {
 
@@ -149,7 +151,18 @@ double tension_evenness(const KnotForces& k, double friction, double tol) {
 }
 
 OneTensionBalance one_tension_balance(const KnotForces& knot, double friction) {
-  return {tied_balance(knot, 0, 1).residual, tied_balance(knot, friction, 1).residual};
+  OneTensionBalance b{tied_balance(knot, 0, 1).residual, tied_balance(knot, friction, 1).residual};
+  if (!knot.in_contact) return b;
+  // The surface under the knot's body pushes along every mix of its normals at once, not one
+  // direction at a time (over an edge, on a corner). What no such push takes is at right angles
+  // to the normals that push, so friction at each of them may act against it.
+  std::vector<Vec3> normals = {knot.normal};
+  normals.insert(normals.end(), knot.body_normals.begin(), knot.body_normals.end());
+  const ConePush push = push_in_cone(net_force(knot, std::vector<double>(knot.directions.size(), 1.0)), normals);
+  const double left = push.leftover.norm();
+  b.frictionless = std::min(b.frictionless, left);
+  b.friction_held = std::min(b.friction_held, std::max(0.0, left - friction * push.press));
+  return b;
 }
 
 }  // namespace ropenet

@@ -95,6 +95,29 @@ TEST(KnotBalance, AtOneTensionFrictionHoldsAKinkUpToMuTimesThePress) {
   EXPECT_EQ(one_tension_balance(knot, 1.01 * sideways / press).friction_held, 0.0);
 }
 
+// A knot on a box's edge: two faces under its body, normals +x and +y. Its ropes pull into the
+// edge, leaning towards the +x face; both faces push at once (1 and 0.3 of the tension), which
+// neither face alone, nor the push along their mean normal, can do.
+TEST(KnotBalance, AtOneTensionAKnotOnAnEdgeIsPushedByBothFacesAtOnce) {
+  const double h = std::sqrt(1 - 0.25 - 0.0225);
+  KnotForces knot;
+  knot.directions = {Vec3(0, 0, 1), Vec3(0, 0, -1), Vec3(-0.5, -0.15, h), Vec3(-0.5, -0.15, -h)};
+  knot.normal = Vec3(1, 1, 0).normalized();
+  knot.body_normals = {Vec3::UnitX(), Vec3::UnitY()};
+  knot.in_contact = true;
+  EXPECT_NEAR(one_tension_balance(knot, 0).frictionless, 0, 1e-9);
+  // One rope along the edge tipped 0.4 towards +x: the ropes now also pull along the edge,
+  // which no push takes; friction at both faces together (μ times what they press with) does.
+  knot.directions[0] = Vec3(0.4, 0, 1).normalized();
+  const Vec3 f = knot.directions[0] + knot.directions[1] + knot.directions[2] + knot.directions[3];
+  ASSERT_LT(f.x(), 0);  // still into both faces
+  ASSERT_LT(f.y(), 0);
+  const double along = std::abs(f.z()), press = -f.x() - f.y();
+  EXPECT_NEAR(one_tension_balance(knot, 0).frictionless, along, 1e-9);
+  EXPECT_NEAR(one_tension_balance(knot, 0.5 * along / press).friction_held, 0.5 * along, 1e-9);
+  EXPECT_EQ(one_tension_balance(knot, 1.01 * along / press).friction_held, 0.0);
+}
+
 TEST(KnotBalance, OffTheSurfaceTheTensionsMustCancel) {
   KnotForces knot = on_plane({flat(0), flat(90), flat(180), flat(270)});
   knot.directions[1] = Vec3(0, 0.6, 0.8);
