@@ -295,6 +295,7 @@ class NetStatics::Model {
   }
   static constexpr double kDistinctNormal = 0.1;  // radians
   static constexpr double kPrestrain = 1e-5;      // of the net before the lift, for form-finding
+  static constexpr double kSlingLengthTol = 5e-4;  // a found form's sling: span against cut, stretched (half validate's 1e-3)
 
   struct Stop {
     double arc;
@@ -532,6 +533,14 @@ class NetStatics::Model {
     out.hook = positions[hook];
     for (int i = 0; i < 2; ++i) out.anchors[i] = positions[tents[i].node];
     out.sling_length = sling_length;
+    // The shape is written as the plan's loaded shape, and `validate` holds each sling to its
+    // cut length stretched by its tension (t L / EA): a form whose slings are not is not one
+    // (the search stopped short of it), and no verdict rests on it.
+    for (int i = 0; i < 2; ++i) {
+      const double span = (out.hook - out.anchors[i]).norm();
+      const double stretched = sling_length[i] * (1 + out.sling_tension[i] / axial_stiffness_);
+      if (!(std::abs(span - stretched) <= kSlingLengthTol * sling_length[i])) return std::nullopt;
+    }
     out.positions = std::move(positions);
     return out;
   }
