@@ -203,6 +203,9 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   }
   if (!unwritable.empty()) return t;
   measure_tightened_net(intake.surface, t, to.rope_radius);
+  if (t.stats.max_penetration > kMaxPenetration)  // the shortening's segment checks missed it
+    unwritable = "a rope lies " + std::to_string(t.stats.max_penetration).substr(0, 7) +
+                 " (unit frame) inside the object once tightened; not written";
   if (progress) {
     progress->fact("max_penetration_unit", t.stats.max_penetration);
     if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);

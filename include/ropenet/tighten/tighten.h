@@ -114,6 +114,10 @@ constexpr double kStraightTol = 0.02;
 /// A knot's size, in rope radii: a twisted knot is about six radii across.
 constexpr double kKnotSizeRadii = 6;
 
+/// DESIGN §6: no rope point of a written net lies deeper inside the object than this (unit
+/// frame; `validate`'s `penetration_tol_unit`).
+constexpr double kMaxPenetration = 1e-3;
+
 /// A knot is two strands thick where a rope is one: its centre bears on the surface up to
 /// this many rope radii farther out than a rope's centre line does.
 constexpr double kKnotThicknessRadii = 1;
