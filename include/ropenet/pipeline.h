@@ -48,8 +48,6 @@ struct RunResult {
   std::optional<TraceResult> curves;   ///< assistant curves (unit frame)
   std::optional<SelectStats> selection;  ///< figures of the curve selection
   std::vector<int> selected_curves;    ///< trace indices of the assistant curves in the net
-  std::vector<int> excluded_curves;    ///< left out of the selection: through knots that did not settle
-  std::vector<int> excluded_loops;     ///< key loops left out: crossing at a knot that did not settle
   std::vector<Attempt> attempts;       ///< every repair try, in order (kept or not)
   std::optional<TightenStats> tightening;  ///< figures of the tightening
   std::vector<Stage> completed;        ///< stages run to the end, in order

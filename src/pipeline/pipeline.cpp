@@ -63,9 +63,6 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
   next.loops = current.loops;
   next.field = current.field;
   next.curves = current.curves;
-  next.excluded_curves = current.excluded_curves;
-  next.excluded_loops = current.excluded_loops;
-  next.reselections = current.reselections;
   next.reinforcement_rounds = current.reinforcement_rounds;
   next.tied_in = current.tied_in;
   next.shortest = current.shortest;
@@ -76,37 +73,24 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
     if (static_cast<int>(stage) < static_cast<int>(p.first_stage())) next.stage_seconds.emplace_back(stage, seconds);
   switch (p.kind) {
     case Proposal::Kind::kShortest:
-    case Proposal::Kind::kLeaveOut:
-      next.excluded_curves.insert(next.excluded_curves.end(), p.leave_out_curves.begin(), p.leave_out_curves.end());
-      next.excluded_loops.insert(next.excluded_loops.end(), p.leave_out_loops.begin(), p.leave_out_loops.end());
-      if (p.kind == Proposal::Kind::kShortest) next.shortest = true;
+      next.shortest = true;
       if (current.selection) {  // what its selection needed stands (select_curves.h)
         next.relaxations_done = current.selection->relaxations_done;
         for (size_t l = 0; l < current.selection->active_loops.size(); ++l)
-          if (!current.selection->active_loops[l] &&
-              std::find(next.excluded_loops.begin(), next.excluded_loops.end(), static_cast<int>(l)) == next.excluded_loops.end())
-            next.dropped_loops.push_back(static_cast<int>(l));
+          if (!current.selection->active_loops[l]) next.dropped_loops.push_back(static_cast<int>(l));
       }
-      ++next.reselections;
       break;
     case Proposal::Kind::kCage:
       next.loops.loops = p.add_loops;
-      next.excluded_loops.clear();
-      next.excluded_curves.clear();
-      next.reselections = 0;
       next.cage = true;
       next.cage_starts = p.cage_starts;
       next.cage_max_loops = p.cage_max_loops;
       break;
     case Proposal::Kind::kRemakeAround:
-      if (p.replace_loops) {
+      if (p.replace_loops)
         next.loops.loops = p.add_loops;
-        next.excluded_loops.clear();  // indices into the loops before
-      } else {
+      else
         next.loops.loops.insert(next.loops.loops.end(), p.add_loops.begin(), p.add_loops.end());
-      }
-      next.excluded_curves.clear();  // indices into the curves traced before
-      next.reselections = 0;
       if (!p.replace_loops) ++next.reinforcement_rounds;
       break;
     case Proposal::Kind::kTieIn: {  // tightened again as tied: the selection stands, with the loops in it
@@ -131,10 +115,6 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
     }
   }
   return next;
-}
-
-std::string after_reselections(int times) {
-  return times == 0 ? "" : " (after choosing the net " + std::to_string(times) + " more time" + (times > 1 ? "s)" : ")");
 }
 
 // The repair loop (docs/method/repair.md): while the repair proposes a try, the net is made
@@ -170,8 +150,8 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
 
 // The final net's parts into the run's result; throws NoNetError where there is none to write.
 void keep_net(NetState& net, const RunOptions& options, RunResult& result) {
-  if (!net.failure.empty()) throw NoNetError(net.failure + after_reselections(net.reselections));
-  if (!net.unwritable.empty()) throw NoNetError(net.unwritable + after_reselections(net.reselections));
+  if (!net.failure.empty()) throw NoNetError(net.failure);
+  if (!net.unwritable.empty()) throw NoNetError(net.unwritable);
   for (const auto& [stage, seconds] : net.stage_seconds) {
     result.timings.push_back({stage_name(stage), seconds});
     result.completed.push_back(stage);
@@ -179,12 +159,8 @@ void keep_net(NetState& net, const RunOptions& options, RunResult& result) {
   result.loops = std::move(net.loops);
   if (runs(Stage::kField, options)) result.field = std::move(net.field);
   if (runs(Stage::kCurves, options)) result.curves = std::move(net.curves);
-  result.excluded_curves = net.excluded_curves;
-  result.excluded_loops = net.excluded_loops;
   if (!net.selection) return;
   result.selection = net.selection->stats;
-  result.selection->reselections = net.reselections;
-  result.selection->excluded_curves = static_cast<int>(net.excluded_curves.size());
   result.selected_curves = net.selection->selected;
   result.net = net.selection->graph;
   if (!net.tightened) return;

@@ -156,8 +156,6 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
   so.k2 = options.k2;
   so.seed = options.seed;
   so.node_limit = node_limit;
-  so.excluded_curves = net.excluded_curves;
-  so.excluded_loops = net.excluded_loops;
   so.minimize_length = net.shortest;
   so.relaxations_done = net.relaxations_done;
   so.dropped_loops = net.dropped_loops;
@@ -198,8 +196,6 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
     if (meet)
       unwritable = "ropes " + std::to_string(meet->first) + " and " + std::to_string(meet->second) +
                    " of the cage cross without a knot once tightened; not written";
-    else if (st.length_after > st.length_before)
-      unwritable = "the cage got longer when tightened; not written";
   }
   if (!unwritable.empty()) return t;
   measure_tightened_net(intake.surface, t, to.rope_radius);
@@ -287,7 +283,6 @@ TieInOptions tie_in_options(const IntakeResult& intake, const RunOptions& option
 NetRepairOptions repair_options(const IntakeResult& intake, const RunOptions& options) {
   NetRepairOptions ro;
   ro.budget = options.repair_budget;
-  ro.knot_reach = kKnotSizeRadii * rope_clearance_unit(intake, options);
   return ro;
 }
 

@@ -15,21 +15,6 @@ namespace {
 
 std::string shortened(double x, int chars) { return std::to_string(x).substr(0, chars); }
 
-bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
-
-std::string list_text(const std::vector<int>& items) {
-  std::string s;
-  for (size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + std::to_string(items[i]);
-  return s;
-}
-
-// Whether a net chosen again failed as the one before: the same worst residual at the same
-// length (relative tolerances well above the tightening's own round-off).
-bool comes_back_the_same(const TightenStats& now, const TightenStats& before) {
-  return std::abs(now.max_residual - before.max_residual) <= 1e-6 * now.max_residual &&
-         std::abs(now.length_after - before.length_after) <= 1e-3 * now.length_after;
-}
-
 bool none_held(const HoistResult& h) { return h.stats.feasible_pairs == 0; }
 
 bool holds_at_one_tension(const NetState& s) {
@@ -71,7 +56,6 @@ const double kAlongOverloadedEdge[] = {0.5, 1.0 / 3, 2.0 / 3};
 
 Stage Proposal::first_stage() const {
   switch (kind) {
-    case Kind::kLeaveOut: return Stage::kSelect;
     case Kind::kRemakeAround: return Stage::kField;
     case Kind::kTieIn: return Stage::kTighten;
     case Kind::kShortest: return Stage::kSelect;
@@ -86,44 +70,6 @@ bool plans_better(const HoistResult& next, const HoistResult& before) {
           (none_held(before) || next.plan.max_stress_pa < before.plan.max_stress_pa));
 }
 
-std::vector<int> curves_through(const SelectResult& selection, const TraceResult& curves, const std::vector<int>& knots,
-                                double reach) {
-  const RopeGraph& net = selection.graph;
-  const auto passes = [&](int c, int k) {
-    return squared_distance_to_polyline(net.nodes[k], curves.curves[c].curve.polyline()) <= reach * reach;
-  };
-  const std::vector<std::vector<HalfEdgeRef>> incident = incident_halfedges(net);
-  std::vector<int> through;
-  const auto add = [&](int c) {
-    if (!contains(through, c)) through.push_back(c);
-  };
-  for (int k : knots) {
-    bool any = false;
-    for (int c : selection.selected)
-      if (passes(c, k)) add(c), any = true;
-    if (any) continue;
-    for (const HalfEdgeRef& h : incident[k])
-      for (int c : selection.selected)
-        if (passes(c, net.edges[h.edge].ends[1 - h.end])) add(c);
-  }
-  std::sort(through.begin(), through.end());
-  return through;
-}
-
-std::vector<int> loops_crossing_at(const RopeGraph& net, const std::vector<KeyLoop>& loops, const std::vector<int>& knots,
-                                   double reach) {
-  std::vector<int> crossing;
-  for (int k : knots) {
-    std::vector<int> here;
-    for (int l = 0; l < static_cast<int>(loops.size()); ++l)
-      if (squared_distance_to_polyline(net.nodes[k], loops[l].curve.polyline()) <= reach * reach) here.push_back(l);
-    if (here.size() >= 2) crossing.insert(crossing.end(), here.begin(), here.end());
-  }
-  std::sort(crossing.begin(), crossing.end());
-  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
-  return crossing;
-}
-
 NetRepair::NetRepair(const NetRepairScene& scene, const NetRepairOptions& options) : scene_(scene), options_(options) {}
 
 std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
@@ -136,12 +82,10 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     propose_cage(current);
   }
   if (queue_.empty() && !exhausted_) {
-    // The leave-outs of a net are proposed at once; the reinforcements step by step along the
-    // overloaded edges, the next step only once the tries of the one before were not kept.
-    if (current.tightened && !current.unwritable.empty()) {
-      propose_leave_outs(current);
-      exhausted_ = true;
-    } else if (!current.failure.empty() && !current.tightened && !sections_tried_) {
+    // The reinforcements step by step along the overloaded edges, the next step only once the
+    // tries of the one before were not kept; only on a net that holds at one tension, as a net
+    // that would slide is not safe to lift whatever its plan.
+    if (!current.failure.empty() && !current.tightened && !sections_tried_) {
       propose_sections(current);
       sections_tried_ = true;
     } else if (current.tightened && current.unwritable.empty() && !holds_at_one_tension(current) &&
@@ -151,7 +95,7 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     } else if (written && !holds_at_one_tension(current) && !cage_tried_) {  // then the cage, once
       propose_cage(current);
       cage_tried_ = true;
-    } else if (current.hoist && !current.hoist->plan.valid) {
+    } else if (current.hoist && !current.hoist->plan.valid && holds_at_one_tension(current)) {
       propose_reinforcement(current, notes);
       exhausted_ = reinforce_step_ >= 3;
     } else {
@@ -162,49 +106,6 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
   Proposal p = std::move(queue_.front());
   queue_.pop_front();
   return p;
-}
-
-// A net that does not settle: the relaxation cannot mend a knot its curves' drawing makes
-// one-sided or out of order, so the net is chosen again without the curves through the
-// unsettled knots. Exclusions add up, so no net comes back; where the same failure comes back
-// all the same, the knot is a crossing of key loops that no choice of curves moves, and the net
-// without one of those loops is another net.
-void NetRepair::propose_leave_outs(const NetState& current) {
-  const TightenStats& st = current.tightened->stats;
-  const std::string reason = current.unwritable.substr(0, current.unwritable.find(';'));
-  const std::vector<int>& knots = st.unsettled_knots;
-  if (before_ && comes_back_the_same(st, *before_)) {
-    leaving_out_loops_ = true;
-    for (int l : loops_crossing_at(current.selection->graph, current.loops.loops, knots, options_.knot_reach)) {
-      if (contains(current.excluded_loops, l)) continue;
-      Proposal p;
-      p.kind = Proposal::Kind::kLeaveOut;
-      p.answers = Stage::kTighten;
-      p.leave_out_loops = {l};
-      p.reason = reason + ", as the net chosen before it, at a crossing of key loops";
-      p.text = "choose the net again without key loop " + std::to_string(l);
-      queue_.push_back(std::move(p));
-    }
-    return;
-  }
-  leaving_out_loops_ = false;
-  before_ = st;
-  const std::vector<int> through = curves_through(*current.selection, current.curves, knots, options_.knot_reach);
-  if (through.empty()) return;
-  const auto leave_out = [&](const std::vector<int>& curves) {
-    Proposal p;
-    p.kind = Proposal::Kind::kLeaveOut;
-    p.answers = Stage::kTighten;
-    p.leave_out_curves = curves;
-    p.reason = reason + " (" + std::to_string(knots.size()) + " unsettled knots)";
-    p.text = "choose the net again without assistant curve" + std::string(curves.size() > 1 ? "s " : " ") +
-             list_text(curves);
-    queue_.push_back(std::move(p));
-  };
-  leave_out(through);
-  // Where the net chosen without them all cannot be built, without each alone (the first three).
-  if (through.size() > 1)
-    for (size_t i = 0; i < std::min<size_t>(through.size(), 3); ++i) leave_out({through[i]});
 }
 
 // Paper §5.2, loop reinforcement: closed field-aligned loops through the overloaded edges (at
@@ -332,9 +233,7 @@ void NetRepair::propose_sections(const NetState& current) {
 
 bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds) {
   bool keep = false;
-  if (proposal.kind == Proposal::Kind::kLeaveOut)
-    keep = tried.selection.has_value() && tried.failure.empty();  // a net chosen again goes on being repaired
-  else if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
+  if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
     keep = holds_at_one_tension(tried);
   else if (!current.failure.empty())
     keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none
@@ -349,11 +248,8 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   a.seconds = seconds;
   attempts_.push_back(std::move(a));
   if (keep) {
-    if (proposal.kind == Proposal::Kind::kLeaveOut && leaving_out_loops_) before_.reset();
-    if (proposal.kind != Proposal::Kind::kLeaveOut) before_.reset();
     queue_.clear();
     exhausted_ = false;
-    leaving_out_loops_ = false;
     reinforce_step_ = 0;
   }
   return keep;

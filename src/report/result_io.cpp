@@ -271,7 +271,6 @@ json selection_json(const SelectStats& s) {
           {"paired_caps", s.paired_caps},       {"unknotted_crossings", s.unknotted_crossings},
           {"contracted_digons", s.contracted_digons}, {"dropped_loops", s.dropped_loops},
           {"loops_left_out", s.loops_left_out},
-          {"reselections", s.reselections},     {"excluded_curves", s.excluded_curves},
           {"length_before_tightening_unit", s.length_unit}};
 }
 

@@ -77,41 +77,6 @@ TEST(Pipeline, AnOverloadedNetIsRepairedUntilItHoldsAtOneTensionWithASafePlan) {
   EXPECT_TRUE(timed);
 }
 
-// The built-in watering can's first net does not settle: two knots leave their order when it
-// is tightened (a knot with a loop and two parallel edges). Chosen again without the assistant
-// curves through those knots, its net tightens, balanced with the layout kept, and none of the
-// curves left out is in it; the written result passes validate. Without choosing again the run
-// stops (exit 4).
-TEST(Pipeline, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnots) {
-  RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  const RawMesh can = load_input("shape:watering_can");
-  const RunResult r = run_pipeline(can, "shape:watering_can", opt);
-  ASSERT_TRUE(r.tightening && r.selection);
-  EXPECT_TRUE(r.tightening->converged);
-  EXPECT_TRUE(r.tightening->layout_kept);
-  EXPECT_GE(r.selection->reselections, 1);
-  // Every try is recorded, within the budget; the kept ones are the nets chosen again.
-  ASSERT_FALSE(r.attempts.empty());
-  EXPECT_LE(static_cast<int>(r.attempts.size()), opt.repair_budget);
-  EXPECT_EQ(r.attempts.front().stage, "tighten");
-  int kept = 0;
-  for (const Attempt& a : r.attempts) {
-    EXPECT_FALSE(a.reason.empty());
-    EXPECT_FALSE(a.proposal.empty());
-    kept += a.outcome.rfind("kept", 0) == 0;
-  }
-  EXPECT_EQ(kept, r.selection->reselections);
-  EXPECT_EQ(r.selection->excluded_curves, static_cast<int>(r.excluded_curves.size()));
-  ASSERT_FALSE(r.excluded_curves.empty());
-  for (int c : r.excluded_curves)
-    EXPECT_EQ(std::count(r.selected_curves.begin(), r.selected_curves.end(), c), 0) << "curve " << c;
-  expect_written_result_valid(r, "chosen_again");
-
-  opt.repair_budget = 0;
-  EXPECT_THROW(run_pipeline(can, "shape:watering_can", opt), NoNetError);
-}
-
 // A progress that keeps the last value of every fact.
 class LastFacts : public Progress {
  public:

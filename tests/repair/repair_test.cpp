@@ -1,6 +1,6 @@
-// The repair policy on nets built in code: what it proposes for a net that does not settle and
-// for a plan that is not safe, that a net coming back the same moves it to the key loops, that
-// the budget bounds it, and the plan comparison it keeps tries by.
+// The repair policy on nets built in code: what it proposes for a net that does not settle, for
+// one that slides at one tension and for a plan that is not safe, that the budget bounds it,
+// and the plan comparison it keeps tries by.
 #include <gtest/gtest.h>
 
 #include "ropenet/intake/shapes.h"
@@ -54,53 +54,32 @@ NetState unsettled_net() {
 NetRepairOptions options(int budget) {
   NetRepairOptions o;
   o.budget = budget;
-  o.knot_reach = 0.05;
   return o;
 }
 
-TEST(Repair, ANetThatDoesNotSettleIsChosenAgainWithoutTheCurvesThroughItsKnot) {
-  NetRepair repair(NetRepairScene{}, options(10));
+// A net that does not settle is not chosen again without the curves through its knots (that
+// made nets that could be written but none that held at one tension): the cage is tried, from
+// its three starts, and a try that makes no net is not kept; then nothing is left.
+TEST(Repair, ANetThatDoesNotSettleGetsTheCageAndNothingElse) {
+  const TriMesh sphere = make_shape("sphere");
+  NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(10));
   const NetState net = unsettled_net();
-  const std::optional<Proposal> p = repair.next(net);
-  ASSERT_TRUE(p.has_value());
-  EXPECT_EQ(p->kind, Proposal::Kind::kLeaveOut);
-  EXPECT_EQ(p->first_stage(), Stage::kSelect);
-  EXPECT_EQ(p->leave_out_curves, std::vector<int>{0});  // curve 1 passes far from the knot
-  EXPECT_TRUE(p->leave_out_loops.empty());
-}
-
-TEST(Repair, TheSameFailureAgainLeavesOutAKeyLoopCrossingAtTheKnot) {
-  NetRepair repair(NetRepairScene{}, options(10));
-  const NetState first = unsettled_net();
-  const Proposal p = *repair.next(first);
-  NetState again = unsettled_net();  // chosen again, it fails with the same residual and length
-  again.excluded_curves = p.leave_out_curves;
-  ASSERT_TRUE(repair.judge(first, again, p, 0.1));  // a net chosen again is repaired further
-  const std::optional<Proposal> q = repair.next(again);
-  ASSERT_TRUE(q.has_value());
-  EXPECT_TRUE(q->leave_out_curves.empty());
-  ASSERT_EQ(q->leave_out_loops.size(), 1u);
-  EXPECT_TRUE(q->leave_out_loops[0] == 0 || q->leave_out_loops[0] == 1);  // not loop 2, far away
-  ASSERT_EQ(repair.attempts().size(), 1u);
-  EXPECT_EQ(repair.attempts()[0].stage, "tighten");
-  EXPECT_EQ(repair.attempts()[0].outcome.rfind("kept", 0), 0u);
-}
-
-TEST(Repair, ATryWhoseSelectionFailsIsNotKept) {
-  NetRepair repair(NetRepairScene{}, options(10));
-  const NetState net = unsettled_net();
-  const Proposal p = *repair.next(net);
   NetState failed;
-  failed.failure = "the selection is infeasible";
-  EXPECT_FALSE(repair.judge(net, failed, p, 0.1));
-  EXPECT_EQ(repair.attempts().back().outcome.rfind("not kept", 0), 0u);
-  // Only one curve passes the knot: there is no other leave-out to try on this net.
-  EXPECT_FALSE(repair.next(net).has_value());
+  failed.failure = "no cage of loops";
+  int cages = 0;
+  while (const std::optional<Proposal> p = repair.next(net)) {
+    EXPECT_EQ(p->kind, Proposal::Kind::kCage);
+    EXPECT_FALSE(repair.judge(net, failed, *p, 0.1));
+    EXPECT_EQ(repair.attempts().back().outcome.rfind("not kept", 0), 0u);
+    ASSERT_LE(++cages, 3);
+  }
+  EXPECT_EQ(cages, 3);
 }
 
 TEST(Repair, TheBudgetBoundsEveryTry) {
-  for (int budget : {0, 1, 2}) {
-    NetRepair repair(NetRepairScene{}, options(budget));
+  const TriMesh sphere = make_shape("sphere");
+  for (int budget : {0, 1, 2}) {  // three cages could be tried
+    NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(budget));
     NetState net = unsettled_net();
     int tries = 0;
     while (std::optional<Proposal> p = repair.next(net)) {
@@ -220,6 +199,31 @@ TEST(Repair, WhereNoNetCanBeWrittenTheCageComesFirst) {
   EXPECT_EQ(no_net.next(none)->kind, Proposal::Kind::kCage);
 }
 
+// A net that would slide at one tension is not safe to lift whatever its plan: once the shortest
+// net (and the cage, where there is an object to make it on) were not kept, an overloaded plan
+// on it is not reinforced.
+TEST(Repair, ANetThatSlidesIsNotReinforced) {
+  const TriMesh sphere = make_shape("sphere");
+  NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(20));
+  NetState slides = unsettled_net();
+  slides.unwritable.clear();
+  slides.tightened->stats.holds_at_one_tension = false;
+  slides.tightened->stats.sliding_knots = 1;
+  HoistResult overloaded;
+  overloaded.stats.feasible_pairs = 3;
+  overloaded.plan.material.yield_pa = 1;
+  overloaded.plan.edge_stress_pa = {2};
+  slides.hoist = overloaded;
+  NetState still = slides;  // every try slides too
+  int tries = 0;
+  while (const std::optional<Proposal> p = repair.next(slides)) {
+    EXPECT_TRUE(p->kind == Proposal::Kind::kShortest || p->kind == Proposal::Kind::kCage) << p->text;
+    EXPECT_FALSE(repair.judge(slides, still, *p, 0.1));
+    ASSERT_LE(++tries, 4);
+  }
+  EXPECT_EQ(tries, 4);  // the shortest net and the three cages
+}
+
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
   NetRepair repair(NetRepairScene{}, options(10));
   NetState net = unsettled_net();
@@ -244,19 +248,6 @@ TEST(Repair, APlanIsBetterWhenSafeOrHoldingWhereTheOtherDoesNotOrLessStressed) {
   EXPECT_FALSE(plans_better(held, less));
   EXPECT_FALSE(plans_better(none, held));
   EXPECT_TRUE(plans_better(safe, less));
-}
-
-TEST(RepairDiagnosis, CurvesThroughAKnotNoCurvePassesAreThoseThroughItsNeighbours) {
-  NetState s = unsettled_net();
-  s.selection->graph.nodes[0] = Vec3(9, 9, 9);  // no curve passes knot 0 now; knot 1 is near curve 1
-  s.selection->graph.nodes[1] = Vec3(3, 3.5, 3);
-  EXPECT_EQ(curves_through(*s.selection, s.curves, {0}, 0.05), std::vector<int>{1});
-}
-
-TEST(RepairDiagnosis, LoopsCrossAtAKnotOnlyWhereTwoOrMorePassIt) {
-  const NetState s = unsettled_net();
-  EXPECT_EQ(loops_crossing_at(s.selection->graph, s.loops.loops, {0}, 0.05), (std::vector<int>{0, 1}));
-  EXPECT_TRUE(loops_crossing_at(s.selection->graph, s.loops.loops, {1}, 0.05).empty());
 }
 
 }  // namespace

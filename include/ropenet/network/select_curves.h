@@ -35,11 +35,10 @@ struct SelectOptions {
   /// connectivity cuts at work.
   bool minimize_length = false;
   double rope_radius = 0.005;       ///< unit frame; the digons whose ropes fall together (digons.cpp)
-  /// Assistant curves (trace indices) the program may not choose: those through knots of an
-  /// earlier net that did not tighten (pipeline, "A net chosen again").
+  /// Assistant curves (trace indices) the program may not choose (the selection adds the
+  /// curves of knots it cannot form, select_curves.cpp).
   std::vector<int> excluded_curves;
-  /// Key loops (indices) left out of the net from the start: one of two crossing at a knot of
-  /// an earlier net that no choice of curves settles (pipeline, "A net chosen again").
+  /// Key loops (indices) left out of the net from the start.
   std::vector<int> excluded_loops;
   /// A net chosen again: how many rungs of the relaxation ladder the net before it needed, and
   /// the key loops it had to leave out. Fewer curves cannot need less, so they stand from the
@@ -73,10 +72,6 @@ struct SelectStats {
   /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
   /// is the embedding the rotation describes).
   int unknotted_crossings = 0;
-  /// Times the net was chosen again because the one before did not settle when tightened,
-  /// and the assistant curves left out for that (SelectOptions::excluded_curves; pipeline).
-  int reselections = 0;
-  int excluded_curves = 0;
 };
 
 struct SelectResult {

@@ -37,8 +37,6 @@ struct NetState {
   KeyLoopsResult loops;               ///< the key loops it is made around (reinforcement loops appended)
   CrossField field;                   ///< aligned to those loops
   TraceResult curves;                 ///< traced in that field
-  std::vector<int> excluded_curves;   ///< trace indices left out of the selection
-  std::vector<int> excluded_loops;    ///< key-loop indices left out of the selection
   /// Carried from the net this one is chosen again from (SelectOptions): the relaxations and
   /// the loops its selection needed, not tried again.
   int relaxations_done = 0;
@@ -52,7 +50,6 @@ struct NetState {
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
   std::optional<HoistResult> hoist;   ///< once planned
   std::string failure;                ///< why a stage could not make its part (NoNetError), if one could not
-  int reselections = 0;               ///< times chosen again without curves or loops
   int reinforcement_rounds = 0;       ///< reinforcement tries kept (paper §5.2)
   int tied_in = 0;                    ///< of those, loops tied into the net as it stood
   /// Wall time of each stage that made this net, in order (those it shares with the net it
@@ -63,16 +60,13 @@ struct NetState {
 /// What one try changes, and so the first stage it runs again.
 struct Proposal {
   enum class Kind {
-    kLeaveOut,      ///< choose the net again without some curves or key loops (from selection)
     kRemakeAround,  ///< add key loops; make the net again around them (from the cross field)
     kTieIn,         ///< tie loops into the tightened net as it stands (from tightening)
     kShortest,      ///< choose the shortest net instead of the longest (from selection)
     kCage,          ///< the shortest net around the principal cross-sections alone (from the cross field)
   };
-  Kind kind = Kind::kLeaveOut;
+  Kind kind = Kind::kShortest;
   Stage answers = Stage::kTighten;    ///< the stage whose result it repairs
-  std::vector<int> leave_out_curves;  ///< kLeaveOut: added to the curves left out
-  std::vector<int> leave_out_loops;   ///< kLeaveOut: added to the key loops left out
   std::vector<KeyLoop> add_loops;     ///< kRemakeAround, kTieIn: reinforcement loops; kCage: its loops
   bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
   std::vector<Polyline> cage_starts;  ///< kCage: the loops the cage starts from (round the whole object)
@@ -86,9 +80,6 @@ struct NetRepairOptions {
   /// Tries in all, of every kind (--repair-budget). Each runs at least selection or tightening
   /// again; the count bounds the run's work independently of the machine. 0: no repair.
   int budget = 20;
-  /// Unit frame: an assistant curve or key loop passing within this of a knot goes through it
-  /// (the knot's size: kKnotSizeRadii rope clearances).
-  double knot_reach = 0.03;
 };
 
 /// The object the repairs are computed on (unit frame).
@@ -101,16 +92,15 @@ struct NetRepairScene {
 /// The repair loop's policy, one per run. `next` proposes the next try on the current net (none:
 /// the net is final, good or not); `judge` says whether the try's net replaces the current one.
 /// The policy (docs/method/repair.md):
-/// - a tightened net that does not settle: leave out the assistant curves through its unsettled
-///   knots (all together, else each of the first three alone); when the net chosen again fails
-///   as the one before, leave out one key loop crossing at such a knot instead;
+/// - a net that does not hold at one tension (none, one that does not settle, one that would
+///   slide): once, a cage of closed geodesics (network/cage_net.h), kept only if it holds;
 /// - no net at all (a stage could not make its part from these key loops: the selection
 ///   infeasible, no room for a cap, two loops touching): once, the net made again around the
 ///   fallback loops alone (cross-sections around the principal axes), kept if it gives a net;
 /// - a written net that would slide at one tension: once, the shortest net instead of the
 ///   longest (the fewest assistant curves: more of its knots are straight crossings of key
 ///   loops), kept only if it holds at one tension;
-/// - a plan that is not safe: reinforcement loops (paper §5.2) through the overloaded edges
+/// - a plan that is not safe, on a net that holds at one tension: reinforcement loops (paper §5.2) through the overloaded edges
 ///   at half, a third and two thirds of their length — or, where no anchor pair holds the net,
 ///   one loop over the top — each made into the net again and tied into the net as it stands,
 ///   in the order likelier to help; kept only if its plan is better.
@@ -128,7 +118,6 @@ class NetRepair {
   int tries_left() const { return options_.budget - static_cast<int>(attempts_.size()); }
 
  private:
-  void propose_leave_outs(const NetState& current);
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
   void propose_sections(const NetState& current);
   void propose_shortest(const NetState& current);
@@ -139,8 +128,6 @@ class NetRepair {
   std::vector<Attempt> attempts_;
   std::deque<Proposal> queue_;          ///< the tries left for the current net's trouble
   bool exhausted_ = false;              ///< nothing more to try on the current net
-  std::optional<TightenStats> before_;  ///< the failure of the net chosen before this one
-  bool leaving_out_loops_ = false;      ///< the queue leaves out key loops (the net came back the same)
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
   bool sections_tried_ = false;         ///< the net was made around the fallback loops once
   bool shortest_tried_ = false;         ///< the shortest net was tried once
@@ -150,16 +137,5 @@ class NetRepair {
 /// Whether a net's plan is better than another's: safe, or holding where the other does not,
 /// or holding with a smaller maximum stress.
 bool plans_better(const HoistResult& next, const HoistResult& before);
-
-// --- diagnosis: where a net's trouble is (exposed for tests) ---------------------------------
-
-/// The selected assistant curves that pass within `reach` of one of `knots` of the selected
-/// net. A knot no curve passes (a cap's, or a crossing of key loops) stands for the knots its
-/// edges lead to. Sorted.
-std::vector<int> curves_through(const SelectResult& selection, const TraceResult& curves, const std::vector<int>& knots,
-                                double reach);
-/// The key loops that cross at any of `knots`: two or more loops passing within `reach`.
-std::vector<int> loops_crossing_at(const RopeGraph& net, const std::vector<KeyLoop>& loops, const std::vector<int>& knots,
-                                   double reach);
 
 }  // namespace ropenet
