@@ -94,16 +94,19 @@ bool fits(const LoopPair& added, const std::vector<Crossing>& cage, double knot_
 
 }  // namespace
 
-CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options) {
+CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
+                    const std::vector<ClosedGeodesicResult>& settled) {
   CageResult out;
   const double touch = 2 * options.geodesic.clearance;  // centre lines closer than a rope's diameter touch
-  for (const Polyline& s : starts) out.loops.push_back(closed_geodesic_near(distance, s, options.geodesic));
+  for (size_t s = 0; s < starts.size(); ++s)
+    out.loops.push_back(s < settled.size() ? settled[s] : closed_geodesic_near(distance, starts[s], options.geodesic));
   const int nl = static_cast<int>(out.loops.size());
   // The strands that may enter: straight to `admit_pull` and no figure of eight, straightest
   // first (ties: the order of the starts).
   std::vector<int> admitted;
   for (int l = 0; l < nl; ++l)
     if (out.loops[l].max_pull <= options.admit_pull &&
+        std::find(options.left_out.begin(), options.left_out.end(), l) == options.left_out.end() &&
         !crosses_itself(out.loops[l].loop, options.geodesic.clearance, 2 * options.knot_size))
       admitted.push_back(l);
   std::stable_sort(admitted.begin(), admitted.end(),
@@ -165,6 +168,7 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   out.loops_in_net = static_cast<int>(chosen.size());
   // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.
   std::sort(chosen.begin(), chosen.end());
+  out.chosen = chosen;
   std::vector<Crossing> all;
   for (size_t i = 0; i < chosen.size(); ++i)
     for (size_t j = i + 1; j < chosen.size(); ++j) {
@@ -187,7 +191,10 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   for (int k = 0; k < static_cast<int>(all.size()); ++k)
     for (int s = 0; s < 2; ++s) on_loop[all[k].loop[s]].emplace_back(all[k].at[s], k);
   RopeGraph& g = out.graph;
-  for (const Crossing& c : all) g.nodes.push_back(c.point);
+  for (const Crossing& c : all) {
+    g.nodes.push_back(c.point);
+    out.knot_loops.push_back({c.loop[0], c.loop[1]});
+  }
   for (int l = 0; l < nl; ++l) {
     auto& knots = on_loop[l];
     std::sort(knots.begin(), knots.end());
@@ -207,6 +214,7 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   if (connected_components(g) != 1) {
     out.why_not = "the loops that cross make " + std::to_string(connected_components(g)) + " separate nets";
     out.graph = {};
+    out.knot_loops.clear();
     return out;
   }
   for (int n = 0; n < g.num_nodes(); ++n) {
@@ -215,6 +223,7 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
     if (!rot) {
       out.why_not = "two ropes leave knot " + std::to_string(n) + " in the same direction";
       out.graph = {};
+    out.knot_loops.clear();
       return out;
     }
     g.rotation.push_back(*rot);

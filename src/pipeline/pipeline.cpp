@@ -85,6 +85,8 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
       next.cage = true;
       next.cage_starts = p.cage_starts;
       next.cage_max_loops = p.cage_max_loops;
+      next.cage_left_out = p.cage_left_out;
+      next.cage_settled = p.cage_settled;
       break;
     case Proposal::Kind::kRemakeAround:
       if (p.replace_loops)

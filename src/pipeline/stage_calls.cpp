@@ -209,7 +209,7 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   return t;
 }
 
-SelectResult call_cage(const IntakeResult& intake, const NetState& net, const RunOptions& options, Progress* progress) {
+SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress) {
   CageOptions co;
   co.geodesic.clearance = rope_clearance_unit(intake, options);
   co.geodesic.spacing = mean_edge_length(intake.surface);
@@ -217,10 +217,14 @@ SelectResult call_cage(const IntakeResult& intake, const NetState& net, const Ru
   co.geodesic.reach = co.knot_size;
   co.geodesic.tol = 0.25 * TightenOptions{}.residual_tol;
   if (net.cage_max_loops > 0) co.max_loops = net.cage_max_loops;
+  co.left_out = net.cage_left_out;
   std::vector<Polyline> starts = net.cage_starts;
   for (const KeyLoop& l : net.loops.loops)
     if (l.source == LoopSource::kReinforcement) starts.push_back(l.curve.points);
-  const CageResult cage = cage_net(SurfaceDistance(intake.surface), starts, co);
+  const CageResult cage = cage_net(SurfaceDistance(intake.surface), starts, co, net.cage_settled);
+  net.cage_settled = cage.loops;
+  net.cage_chosen = cage.chosen;
+  net.cage_knot_loops = cage.knot_loops;
   if (progress)
     for (size_t l = 0; l < cage.loops.size(); ++l)
       progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +

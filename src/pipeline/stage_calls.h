@@ -29,9 +29,9 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
 /// written; `unwritable` says why it may not (empty if it may).
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
                               Progress* progress, std::string& unwritable, bool one_tension = false);
-/// The cage (network/cage_net.h) around the net's loops, as a selection of no curves. Throws
-/// NoNetError.
-SelectResult call_cage(const IntakeResult& intake, const NetState& net, const RunOptions& options, Progress* progress);
+/// The cage (network/cage_net.h) around the net's loops, as a selection of no curves; the
+/// loops as settled, those in the cage and each knot's two into `net`. Throws NoNetError.
+SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress);
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress);
 /// The rope's circuit (paper §5.3) into `net`, from the highest knot, and the guide.
 AssemblyGuide call_assembly(const IntakeResult& intake, RopeGraph& net, const RunOptions& options, Progress* progress);

@@ -212,6 +212,39 @@ void NetRepair::propose_cage(const NetState& current) {
   }
 }
 
+// A cage of three loops or more that was not kept: the same starts, settled as they were, less
+// the loop through the most of its knots that did not settle (or, where it was written, would
+// slide at one tension); ties, and a cage refused with no knot to blame, the least straight.
+// A loop that cannot be joined in is left out (decision 053); the others may then hold. Tried
+// next, before the cage's other starts.
+void NetRepair::propose_cage_without_a_loop(const NetState& tried, const Proposal& cage) {
+  if (tried.cage_chosen.size() < 3 || !tried.tightened) return;
+  const TightenStats& st = tried.tightened->stats;
+  std::vector<int> bad = st.unsettled_knots;
+  if (tried.unwritable.empty())
+    for (size_t k = 0; k < st.one_tension.size(); ++k)
+      if (st.one_tension[k].friction_held > st.residual_tol) bad.push_back(static_cast<int>(k));
+  std::vector<int> blamed(tried.cage_settled.size(), 0);
+  for (int k : bad)
+    if (k >= 0 && k < static_cast<int>(tried.cage_knot_loops.size()))
+      for (int l : tried.cage_knot_loops[k]) ++blamed[l];
+  int worst = -1;
+  for (int l : tried.cage_chosen)
+    if (worst < 0 || blamed[l] > blamed[worst] ||
+        (blamed[l] == blamed[worst] && tried.cage_settled[l].max_pull > tried.cage_settled[worst].max_pull))
+      worst = l;
+  Proposal p = cage;
+  p.cage_left_out.push_back(worst);
+  p.cage_settled = tried.cage_settled;
+  // One loop fewer, none in its place: the cage only shrinks, so a start's tries are at most
+  // its loops less two (another start's loop taking the place is another cage, not a repair).
+  p.cage_max_loops = static_cast<int>(tried.cage_chosen.size()) - 1;
+  p.reason = "the cage of " + std::to_string(tried.cage_chosen.size()) + " loops did not hold (" + net_outcome(tried) + ")";
+  p.text = "make the cage again without its loop " + std::to_string(worst) + " (at " + std::to_string(blamed[worst]) +
+           " of the " + std::to_string(bad.size()) + " knots that did not hold)";
+  queue_.push_front(std::move(p));
+}
+
 // Key loops that gave no net at all: the fallback loops alone, from the cross field on.
 void NetRepair::propose_sections(const NetState& current) {
   if (!scene_.surface) return;
@@ -247,6 +280,7 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   a.outcome = std::string(keep ? "kept: " : "not kept: ") + net_outcome(tried);
   a.seconds = seconds;
   attempts_.push_back(std::move(a));
+  if (!keep && proposal.kind == Proposal::Kind::kCage) propose_cage_without_a_loop(tried, proposal);
   if (keep) {
     queue_.clear();
     exhausted_ = false;

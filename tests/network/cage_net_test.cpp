@@ -69,6 +69,29 @@ TEST(CageNet, ThreeLoopsRoundASphereMakeSixKnotsOfDegreeFourThatBalanceAtOneTens
   EXPECT_LT(t.stats.max_one_tension_frictionless, 0.05);
 }
 
+// Made again from the same starts with one loop left out: the loops come as settled (not
+// settled again), the loop left out is in no knot, and each knot names the two loops crossing
+// there.
+TEST(CageNet, ACageMadeAgainWithoutALoopKeepsTheOthersAsSettled) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const std::vector<Polyline> starts = {loop_about(Vec3::UnitX(), 0.1), loop_about(Vec3::UnitY(), 0.1),
+                                        loop_about(Vec3::UnitZ(), 0.1)};
+  const CageResult all = cage_net(distance, starts, cage_options());
+  ASSERT_EQ(all.chosen, (std::vector<int>{0, 1, 2}));
+  CageOptions o = cage_options();
+  o.left_out = {1};
+  std::vector<ClosedGeodesicResult> settled = all.loops;
+  settled[0].max_pull = 0.123;  // marked: taken as given, not settled again
+  const CageResult without = cage_net(distance, starts, o, settled);
+  ASSERT_FALSE(without.graph.nodes.empty()) << without.why_not;
+  EXPECT_EQ(without.chosen, (std::vector<int>{0, 2}));
+  EXPECT_EQ(without.loops[0].max_pull, 0.123);
+  EXPECT_EQ(without.graph.num_nodes(), 2);
+  ASSERT_EQ(without.knot_loops.size(), 2u);
+  for (const auto& pair : without.knot_loops) EXPECT_EQ(pair, (std::array<int, 2>{0, 2}));
+}
+
 TEST(CageNet, ALoopThatCrossesNoOtherIsLeftOut) {
   const TriMesh mesh = unit_sphere();
   const SurfaceDistance distance(mesh);

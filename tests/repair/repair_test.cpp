@@ -224,6 +224,48 @@ TEST(Repair, ANetThatSlidesIsNotReinforced) {
   EXPECT_EQ(tries, 4);  // the shortest net and the three cages
 }
 
+// A cage of three loops that does not settle: the next try is the same cage without the loop
+// through most of the knots that did not settle, its loops as settled (not settled again); a
+// cage of two loops has none to leave out.
+NetState failed_cage(int loops) {
+  NetState s;
+  s.cage = true;
+  for (int l = 0; l < loops; ++l) {
+    ClosedGeodesicResult g;
+    g.max_pull = 0.1 * (l + 1);  // loop 2 the least straight
+    s.cage_settled.push_back(g);
+    s.cage_chosen.push_back(l);
+  }
+  s.cage_knot_loops = {{0, 1}, {0, 1}, {0, 2}, {1, 2}};
+  TightenResult t;
+  t.graph.nodes.resize(4, Vec3::Zero());
+  t.stats.unsettled_knots = {0, 1, 3};  // loop 1 through all three, loop 0 through two
+  s.tightened = t;
+  s.unwritable = "tightening changed the net's layout";
+  return s;
+}
+
+TEST(Repair, ACageThatDoesNotSettleIsMadeAgainWithoutTheLoopThroughMostOfItsUnsettledKnots) {
+  const TriMesh sphere = make_shape("sphere");
+  NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(10));
+  const NetState net = unsettled_net();
+  const Proposal first = *repair.next(net);
+  ASSERT_EQ(first.kind, Proposal::Kind::kCage);
+  ASSERT_FALSE(repair.judge(net, failed_cage(3), first, 0.1));
+  const Proposal again = *repair.next(net);
+  EXPECT_EQ(again.kind, Proposal::Kind::kCage);
+  EXPECT_EQ(again.cage_left_out, std::vector<int>{1});
+  EXPECT_EQ(again.cage_max_loops, 2);  // the cage shrinks: no other loop takes the place
+  EXPECT_EQ(again.cage_settled.size(), 3u);
+  EXPECT_EQ(again.cage_starts.size(), first.cage_starts.size());  // the same starts
+  // Of two loops, none is left out: the next try is the cage's next start.
+  ASSERT_FALSE(repair.judge(net, failed_cage(2), again, 0.1));
+  const Proposal next = *repair.next(net);
+  EXPECT_TRUE(next.cage_left_out.empty());
+  EXPECT_EQ(next.cage_max_loops, first.cage_max_loops);
+  EXPECT_TRUE(next.cage_settled.empty());
+}
+
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
   NetRepair repair(NetRepairScene{}, options(10));
   NetState net = unsettled_net();

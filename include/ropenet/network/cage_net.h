@@ -4,6 +4,7 @@
 // net balances at one tension wherever its loops are straight.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -29,23 +30,29 @@ struct CageOptions {
   /// ribbons, each pair crossing twice; the principal planes' sections may give more, a torus's
   /// four tube loops and two equators).
   int max_loops = std::numeric_limits<int>::max();
+  /// Starts (indices) whose loops may not enter: a loop left out of a cage that did not hold.
+  std::vector<int> left_out;
 };
 
 struct CageResult {
   RopeGraph graph;                   ///< rotation filled, circuit empty; empty if no net
   std::vector<ClosedGeodesicResult> loops;  ///< each loop as settled
   int loops_in_net = 0;              ///< loops in the cage (the others are left out)
+  std::vector<int> chosen;           ///< the loops in the cage (indices of the starts), ascending
+  std::vector<std::array<int, 2>> knot_loops;  ///< per knot of `graph`, the two loops crossing there
   std::string why_not;               ///< why there is no net, if there is none
 };
 
 /// The cage around `starts` (closed polylines near the surface): each settled as a closed
-/// geodesic; of those straight to `admit_pull` that do not cross themselves, the cage is grown
+/// geodesic (the first `settled.size()` are taken as settled already: a cage made again from the
+/// same starts); of those not left out and straight to `admit_pull` that do not cross themselves, the cage is grown
 /// from each as a seed in turn (straightest first): a loop joins if it crosses a loop already in
 /// it and fits (its crossings two knot sizes from every other crossing, no touch away from
 /// them), up to `max_loops`; the cage of the most loops is kept (ties: the straighter seed);
 /// knots at its crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
 /// cross cleanly at two places.
-CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options);
+CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
+                    const std::vector<ClosedGeodesicResult>& settled = {});
 
 /// Two edges of `net` whose ropes come within `radius` of each other farther than `knot_size`
 /// from their knots (two ropes crossing without a knot), or none. A cage is checked with it once

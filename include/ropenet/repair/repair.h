@@ -4,12 +4,14 @@
 // try is data (an Attempt, written to ropenet.json), and one budget bounds them all.
 #pragma once
 
+#include <array>
 #include <deque>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "ropenet/core/closed_geodesic.h"
 #include "ropenet/core/mesh.h"
 #include "ropenet/core/params.h"
 #include "ropenet/field/cross_field.h"
@@ -45,6 +47,12 @@ struct NetState {
   bool cage = false;                  ///< a cage (network/cage_net.h), tightened at one tension
   std::vector<Polyline> cage_starts;  ///< the cage's loops as they start (its reinforcement loops are added)
   int cage_max_loops = 0;             ///< at most this many of them in the cage (0: as many as fit)
+  std::vector<int> cage_left_out;     ///< starts whose loops may not enter (loops of a cage that did not hold)
+  /// Once the cage is made: each start as settled (the first ones may come settled from the
+  /// proposal), the loops in the cage and, per knot, the two loops crossing there.
+  std::vector<ClosedGeodesicResult> cage_settled;
+  std::vector<int> cage_chosen;
+  std::vector<std::array<int, 2>> cage_knot_loops;
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
@@ -71,6 +79,8 @@ struct Proposal {
   bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
   std::vector<Polyline> cage_starts;  ///< kCage: the loops the cage starts from (round the whole object)
   int cage_max_loops = 0;             ///< kCage: at most this many loops in the cage (0: as many as fit)
+  std::vector<int> cage_left_out;     ///< kCage: starts whose loops may not enter
+  std::vector<ClosedGeodesicResult> cage_settled;  ///< kCage: the starts already settled (a cage made again)
   std::string reason;                 ///< what is wrong with the current net
   std::string text;                   ///< what the try changes, for a person
   Stage first_stage() const;
@@ -97,6 +107,8 @@ struct NetRepairScene {
 /// - no net at all (a stage could not make its part from these key loops: the selection
 ///   infeasible, no room for a cap, two loops touching): once, the net made again around the
 ///   fallback loops alone (cross-sections around the principal axes), kept if it gives a net;
+/// - a cage of three loops or more that does not hold: made again without the loop through the
+///   most knots that did not settle or would slide (ties: the least straight), while two remain;
 /// - a written net that would slide at one tension: once, the shortest net instead of the
 ///   longest (the fewest assistant curves: more of its knots are straight crossings of key
 ///   loops), kept only if it holds at one tension;
@@ -122,6 +134,7 @@ class NetRepair {
   void propose_sections(const NetState& current);
   void propose_shortest(const NetState& current);
   void propose_cage(const NetState& current);
+  void propose_cage_without_a_loop(const NetState& tried, const Proposal& cage);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
