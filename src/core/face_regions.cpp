@@ -104,7 +104,7 @@ std::vector<std::vector<int>> boundary_cycles(const TriMesh& mesh, const MeshAdj
 }
 
 void principal_axes(const TriMesh& mesh, const std::vector<int>& faces, Vec3& centroid,
-                    Eigen::Matrix3d& axes) {
+                    Eigen::Matrix3d& axes, Vec3* spreads) {
   double area = 0;
   centroid.setZero();
   for (int f : faces) {
@@ -130,6 +130,7 @@ void principal_axes(const TriMesh& mesh, const std::vector<int>& faces, Vec3& ce
     v.cwiseAbs().maxCoeff(&big);
     if (v[big] < 0) v = -v;
     axes.col(i) = v;
+    if (spreads) (*spreads)[i] = eig.eigenvalues()[2 - i];
   }
 }
 

@@ -1,5 +1,6 @@
 // The cage's loops (docs/decisions/051): round the whole object in each principal plane.
 #include <algorithm>
+#include <cmath>
 
 #include "ropenet/core/face_regions.h"
 #include "ropenet/loops/key_loops.h"
@@ -61,6 +62,95 @@ std::vector<Vec3> cage_plane_normals(const Eigen::Matrix3d& axes) {
   return out;
 }
 
+// Spreads of the surface closer than this share of the largest are one: its covariance does not
+// tell those axes apart (a cube's three, a cylinder's two across its axis), and the mesh's own
+// triangulation would pick them.
+constexpr double kRoundSpread = 0.05;
+
+// How much of the surface faces along ±d: Σ area (n·d)⁴, largest along the normals of its
+// flat faces; its gradient direction, for the ascent.
+struct Facing {
+  std::vector<Vec3> normals;  ///< area-scaled face normals
+  double at(const Vec3& d) const {
+    double f = 0;
+    for (const Vec3& n : normals) {
+      const double a = n.norm();
+      if (a > 0) f += a * std::pow(n.dot(d) / a, 4);
+    }
+    return f;
+  }
+  Vec3 ascent(const Vec3& d) const {
+    Vec3 g = Vec3::Zero();
+    for (const Vec3& n : normals) {
+      const double a = n.norm();
+      if (a > 0) g += std::pow(n.dot(d) / a, 3) * n;
+    }
+    return g;
+  }
+};
+
+// The unit direction most faced, among those at right angles to `off` (none: any direction),
+// from a fixed set of trial directions, then by the fixed point d ← ∇f/|∇f| (which never lowers
+// a convex form like this one), projected off `off`.
+Vec3 most_faced(const Facing& facing, const Vec3* off) {
+  std::vector<Vec3> trials;
+  if (off) {
+    const Vec3 u = off->unitOrthogonal(), v = off->cross(u);
+    for (int i = 0; i < 180; ++i) trials.push_back(std::cos(M_PI * i / 180) * u + std::sin(M_PI * i / 180) * v);
+  } else {
+    const int n = 400;  // a Fibonacci hemisphere
+    for (int i = 0; i < n; ++i) {
+      const double z = (i + 0.5) / n, r = std::sqrt(1 - z * z), phi = i * M_PI * (3 - std::sqrt(5.0));
+      trials.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+    }
+  }
+  Vec3 best = trials[0];
+  for (const Vec3& t : trials)
+    if (facing.at(t) > facing.at(best)) best = t;
+  for (int step = 0; step < 30; ++step) {
+    Vec3 g = facing.ascent(best);
+    if (off) g -= g.dot(*off) * *off;
+    if (g.norm() == 0) break;
+    best = g.normalized();
+  }
+  return best;
+}
+
+// The principal axes, where the surface's spreads along two or three of them are one (round
+// within kRoundSpread), turned within those to the directions its faces most face: a box's
+// sections then run across its faces, not aslant through its corners, whatever its
+// triangulation. Signs as principal_axes gives them.
+Eigen::Matrix3d axes_across_round_spreads(const TriMesh& mesh, Eigen::Matrix3d axes, const Vec3& spreads) {
+  const bool round01 = spreads[0] - spreads[1] < kRoundSpread * spreads[0];
+  const bool round12 = spreads[1] - spreads[2] < kRoundSpread * spreads[0];
+  if (!round01 && !round12) return axes;
+  Facing facing;
+  for (int f = 0; f < mesh.num_faces(); ++f) facing.normals.push_back(face_normal_scaled(mesh, f));
+  if (round01 && round12) {
+    const Vec3 a = most_faced(facing, nullptr);
+    const Vec3 b = most_faced(facing, &a);
+    axes.col(0) = a;
+    axes.col(1) = b;
+    axes.col(2) = a.cross(b);
+  } else if (round01) {
+    const Vec3 fixed = axes.col(2);
+    const Vec3 a = most_faced(facing, &fixed);
+    axes.col(0) = a;
+    axes.col(1) = fixed.cross(a);
+  } else {
+    const Vec3 fixed = axes.col(0);
+    const Vec3 b = most_faced(facing, &fixed);
+    axes.col(1) = b;
+    axes.col(2) = fixed.cross(b);
+  }
+  for (int i = 0; i < 3; ++i) {
+    int big = 0;
+    axes.col(i).cwiseAbs().maxCoeff(&big);
+    if (axes(big, i) < 0) axes.col(i) = -axes.col(i);
+  }
+  return axes;
+}
+
 }  // namespace
 
 std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
@@ -69,8 +159,9 @@ std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
   for (int f = 0; f < mesh.num_faces(); ++f) all[f] = f;
   Vec3 centroid;
   Eigen::Matrix3d axes;
-  principal_axes(mesh, all, centroid, axes);
-  std::vector<Vec3> normals = cage_plane_normals(axes);
+  Vec3 spreads;
+  principal_axes(mesh, all, centroid, axes, &spreads);
+  std::vector<Vec3> normals = cage_plane_normals(axes_across_round_spreads(mesh, axes, spreads));
   if (which != CageStarts::kThirteenPlanes) normals.resize(3);
   std::vector<Polyline> starts;
   for (const Vec3& normal : normals) {

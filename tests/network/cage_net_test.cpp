@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "ropenet/core/frame.h"
 #include "ropenet/core/polyline.h"
 #include "ropenet/intake/shapes.h"
@@ -127,6 +129,30 @@ TEST(CageNet, TheStraightestLoopDoesNotKeepOutACageItCannotJoin) {
   for (const Vec3& a : cage.graph.nodes)
     for (const Vec3& b : cage.graph.nodes)
       if (a != b) EXPECT_GE((a - b).norm(), 2 * o.knot_size);
+}
+
+// A cube's spreads are one along every axis, so its principal axes are whatever the
+// triangulation makes them; the cage's sections are turned to the directions its faces face:
+// three belts across its faces (each 4 sides long, through four face centres), however the cube
+// is turned.
+TEST(CageNet, ACubesSectionsAreBeltsAcrossItsFacesHoweverItIsTurned) {
+  TriMesh cube = make_shape("cube");
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (int v = 0; v < cube.num_vertices(); ++v) cube.V.row(v) = (turn * Vec3(cube.V.row(v).transpose())).transpose();
+  const double side = 1.0;  // the built-in cube
+  const std::vector<Polyline> starts = cage_loop_starts(cube, CageStarts::kPrincipalSections);
+  ASSERT_EQ(starts.size(), 3u);
+  for (const Polyline& s : starts) {
+    EXPECT_NEAR(polyline_length(s), 4 * side, 1e-3 * side);
+    // In a plane normal to one of the turned cube's face normals.
+    Vec3 centre = Vec3::Zero(), area = Vec3::Zero();
+    for (const Vec3& p : s) centre += p / static_cast<double>(s.size());
+    for (size_t i = 0; i + 1 < s.size(); ++i) area += (s[i] - centre).cross(s[i + 1] - centre);
+    const Vec3 normal = area.normalized();
+    double best = 0;
+    for (int i = 0; i < 3; ++i) best = std::max(best, std::abs(normal.dot(turn.col(i))));
+    EXPECT_NEAR(best, 1.0, 1e-6);
+  }
 }
 
 TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {

@@ -49,8 +49,9 @@ RegionShape region_shape(const TriMesh& mesh, const MeshAdjacency& adj,
                          const std::vector<int>& label, int which,
                          const std::unordered_set<long long>& cut);
 
-/// Area-weighted centroid and principal axes (columns, largest spread first) of a face set.
+/// Area-weighted centroid and principal axes (columns, largest spread first) of a face set;
+/// `spreads`, if given, the variances along them (the covariance's eigenvalues, largest first).
 void principal_axes(const TriMesh& mesh, const std::vector<int>& faces, Vec3& centroid,
-                    Eigen::Matrix3d& axes);
+                    Eigen::Matrix3d& axes, Vec3* spreads = nullptr);
 
 }  // namespace ropenet
