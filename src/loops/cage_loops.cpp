@@ -62,8 +62,8 @@ std::vector<Vec3> cage_plane_normals(const Eigen::Matrix3d& axes) {
   return out;
 }
 
-// Spreads of the surface closer than this share of the largest are one: its covariance does not
-// tell those axes apart (a cube's three, a cylinder's two across its axis), and the mesh's own
+// Two spreads of the surface closer than this share of the larger are one: its covariance does
+// not tell those axes apart (a cube's three, a cylinder's two across its axis), and the mesh's own
 // triangulation would pick them.
 constexpr double kRoundSpread = 0.05;
 
@@ -122,7 +122,7 @@ Vec3 most_faced(const Facing& facing, const Vec3* off) {
 // triangulation. Signs as principal_axes gives them.
 Eigen::Matrix3d axes_across_round_spreads(const TriMesh& mesh, Eigen::Matrix3d axes, const Vec3& spreads) {
   const bool round01 = spreads[0] - spreads[1] < kRoundSpread * spreads[0];
-  const bool round12 = spreads[1] - spreads[2] < kRoundSpread * spreads[0];
+  const bool round12 = spreads[1] - spreads[2] < kRoundSpread * spreads[1];  // of the larger: a rod's two across
   if (!round01 && !round12) return axes;
   Facing facing;
   for (int f = 0; f < mesh.num_faces(); ++f) facing.normals.push_back(face_normal_scaled(mesh, f));
