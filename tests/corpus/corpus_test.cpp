@@ -89,6 +89,12 @@ class Corpus : public ::testing::TestWithParam<Model> {
  protected:
   void SetUp() override {
     run_ = load(GetParam());
+    // Exit 4 (no net that settles; docs/cli.md) writes nothing: the net's invariants have no net
+    // to be checked on; that nothing was left is checked here.
+    if (run_.record.exit_code == 4 && !run_.result) {
+      EXPECT_FALSE(fs::exists(result_dir(GetParam()))) << "exit 4 leaves no folder";
+      GTEST_SKIP() << GetParam().name << ": " << run_.record.message;
+    }
     ASSERT_TRUE(run_.result.has_value()) << GetParam().name << ": no result folder (exit "
                                          << run_.record.exit_code << ": " << run_.record.message << ")";
   }
@@ -100,8 +106,9 @@ class Corpus : public ::testing::TestWithParam<Model> {
 
 // The exit-code contract (docs/cli.md): 0 with a safe plan on a net that holds at one tension,
 // or 5 with the net written and marked not safe to lift; either way the run goes on to the
-// rope's guide. Every corpus object gets a net (4 would be a failure to build one), and no run
-// crashes or times out.
+// rope's guide. Or 4 where no net settles (none that does not hold at one tension is repaired
+// into a writable one, decision 053): then nothing is written (SetUp skips the net's tests). No
+// run crashes or times out.
 TEST_P(Corpus, ExitsZeroWithASafePlanOrFiveWithTheNetWritten) {
   const int code = run_.record.exit_code;
   ASSERT_TRUE(code == 0 || code == 5) << "exit " << code << ": " << run_.record.message;

@@ -84,15 +84,15 @@ class LastFacts : public Progress {
   std::map<std::string, double> numbers;
 };
 
-// The built-in torus at 1200 kg: its best plan is over the limit; rounds of reinforcement are
-// tried (the run times them), and where the reinforced net's plan is no better the net before
-// them is kept — and the facts the log ends with are that net's.
+// The built-in dumbbell at 1200 kg: its cage holds at one tension, but its best plan is over the
+// limit; rounds of reinforcement are tried (the run times them), and where the reinforced net's
+// plan is no better the net before them is kept — and the facts the log ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
   opt.mass_kg = 1200;
   opt.stop_after = Stage::kHoist;
   LastFacts facts;
-  const RunResult r = run_pipeline(load_input("shape:torus"), "shape:torus", opt, &facts);
+  const RunResult r = run_pipeline(load_input("shape:dumbbell"), "shape:dumbbell", opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
   // Reinforcement was tried, and none of it kept (whatever net the repairs of tightening chose).
