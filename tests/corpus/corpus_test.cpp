@@ -284,7 +284,11 @@ TEST_P(Corpus, NoRopePointIsInsideTheObject) {
 TEST_P(Corpus, TheTightenedNetIsBalancedAndNoLongerThanTheSelectedOne) {
   ASSERT_TRUE(doc().contains("tightening"));
   const json& t = doc()["tightening"];
-  EXPECT_LE(t["length_after_unit"].get<double>(), t["length_before_unit"].get<double>());
+  // A net chosen by the selection is only ever shortened. A cage's loops come settled on the
+  // offset surface, their chords cutting the corners of its edges; tightened, they are bent
+  // round them and may come out a little longer (decision 053), judged by the balance below.
+  if (doc()["selection"]["status"] != "cage")
+    EXPECT_LE(t["length_after_unit"].get<double>(), t["length_before_unit"].get<double>());
   EXPECT_TRUE(t["converged"].get<bool>());
   EXPECT_TRUE(t["layout_kept"].get<bool>());
   EXPECT_LE(t["max_residual"].get<double>(), TightenOptions{}.residual_tol);
