@@ -278,9 +278,10 @@ TEST_P(Corpus, NoRopePointIsInsideTheObject) {
   EXPECT_LE(doc()["metrics"]["max_penetration_unit"].get<double>(), vo.penetration_tol_unit);
 }
 
-// Tightening (paper §4.4): the written net is no longer than the selected one, settled with its
-// layout kept, every knot balanced as a tied net (each tension at least the tension ratio of the
-// largest at its knot), no rope slack — and balanced as the validator defines it.
+// Tightening (paper §4.4): the written net (a cage aside) is no longer than the selected one,
+// settled with its layout kept, every knot balanced as a tied net (each tension at least the
+// tension ratio of the largest at its knot), no rope slack — and balanced as the validator
+// defines it.
 TEST_P(Corpus, TheTightenedNetIsBalancedAndNoLongerThanTheSelectedOne) {
   ASSERT_TRUE(doc().contains("tightening"));
   const json& t = doc()["tightening"];
