@@ -218,4 +218,12 @@ CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object,
   return set;
 }
 
+bool offers_anchor_pair(const RopeGraph& net, const TriangleTree& object, const Vec3& cog, const Vec3& up_in,
+                        double top, const std::vector<double>& heights, const CandidateOptions& options) {
+  const Vec3 up = up_in.normalized();
+  for (double h : heights)
+    if (!find_anchor_pairs(net, object, cog, cog + (top + h - cog.dot(up)) * up, up, options).pairs.empty()) return true;
+  return false;
+}
+
 }  // namespace ropenet

@@ -18,12 +18,6 @@ namespace {
 // mechanism was seen to need; a first QP that needed more is not a start worth following.
 constexpr double kLargestFirstPenalty = 1e7;
 
-double top_of(const TriMesh& surface, const Vec3& up) {
-  double top = -1e300;
-  for (int v = 0; v < surface.num_vertices(); ++v) top = std::max(top, surface.vertex(v).dot(up));
-  return top;
-}
-
 double seconds_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
 }
@@ -403,6 +397,12 @@ bool level_hook(const NetStatics& model, const AnchorPair& pair, double weight, 
 
 }  // namespace
 
+double top_along(const TriMesh& surface, const Vec3& up) {
+  double top = -1e300;
+  for (int v = 0; v < surface.num_vertices(); ++v) top = std::max(top, surface.vertex(v).dot(up));
+  return top;
+}
+
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options) {
   const NetStatics model(surface, net, options);
@@ -413,8 +413,8 @@ PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, con
 
 std::optional<Vec3> top_on_plumb_line(const TriMesh& surface, const Vec3& center_of_gravity, const Vec3& up) {
   const Vec3 u = up.normalized();
-  const double bottom = -top_of(surface, -u);
-  const Vec3 above = center_of_gravity + (top_of(surface, u) + 1 - center_of_gravity.dot(u)) * u;
+  const double bottom = -top_along(surface, -u);
+  const Vec3 above = center_of_gravity + (top_along(surface, u) + 1 - center_of_gravity.dot(u)) * u;
   const Vec3 below = center_of_gravity + (bottom - 1 - center_of_gravity.dot(u)) * u;
   const std::optional<TriangleTree::Hit> hit = TriangleTree(surface).first_intersection(above, below);
   if (!hit) return std::nullopt;
@@ -441,7 +441,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
   std::vector<double> heights = {opt.lift_height};
   for (double h : opt.other_heights)
     if (std::find(heights.begin(), heights.end(), h) == heights.end()) heights.push_back(h);
-  const double top = top_of(surface, up);
+  const double top = top_along(surface, up);
   std::vector<double> pair_ms;
   double solving_seconds = 0;
   Best best;

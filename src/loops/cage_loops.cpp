@@ -1,4 +1,6 @@
-// The cage's loops (docs/decisions/051): round the whole object in each principal plane.
+// The cage's loops (docs/decisions/051): round the whole object in each principal plane, and
+// the lifting loops in vertical planes through the plumb line (decision 054).
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -151,31 +153,23 @@ Eigen::Matrix3d axes_across_round_spreads(const TriMesh& mesh, Eigen::Matrix3d a
   return axes;
 }
 
-}  // namespace
-
-std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
+// The starts that the planes through `origin` with these normals give (CageStarts says which).
+std::vector<Polyline> starts_in_planes(const TriMesh& mesh, const std::vector<Vec3>& normals, const Vec3& origin,
+                                       CageStarts which) {
   const MeshAdjacency adj(mesh);
-  std::vector<int> all(mesh.num_faces());
-  for (int f = 0; f < mesh.num_faces(); ++f) all[f] = f;
-  Vec3 centroid;
-  Eigen::Matrix3d axes;
-  Vec3 spreads;
-  principal_axes(mesh, all, centroid, axes, &spreads);
-  std::vector<Vec3> normals = cage_plane_normals(axes_across_round_spreads(mesh, axes, spreads));
-  if (which != CageStarts::kThirteenPlanes) normals.resize(3);
+  const auto closed = [](Polyline loop) {
+    if (loop.size() > 1 && loop.front() != loop.back()) loop.push_back(loop.front());
+    return loop;
+  };
   std::vector<Polyline> starts;
   for (const Vec3& normal : normals) {
-    const std::vector<SurfaceCurve> sections = plane_sections(mesh, adj, normal, normal.dot(centroid));
-    const auto closed = [](Polyline loop) {
-      if (loop.size() > 1 && loop.front() != loop.back()) loop.push_back(loop.front());
-      return loop;
-    };
+    const std::vector<SurfaceCurve> sections = plane_sections(mesh, adj, normal, normal.dot(origin));
     if (which == CageStarts::kPrincipalSections) {
       for (const SurfaceCurve& c : sections)
         if (c.points.size() >= 3) starts.push_back(closed(c.points));
       continue;
     }
-    Polyline hull = hull_in_plane(sections, centroid, normal);
+    Polyline hull = hull_in_plane(sections, origin, normal);
     if (hull.empty()) continue;
     // Of all 13 planes: where the section is one closed curve, it too (and its hull only where
     // that is not the same loop, to 1 %, as it is where the section is convex).
@@ -188,6 +182,51 @@ std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
     starts.push_back(std::move(hull));
   }
   return starts;
+}
+
+std::vector<int> all_faces(const TriMesh& mesh) {
+  std::vector<int> all(mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) all[f] = f;
+  return all;
+}
+
+}  // namespace
+
+std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
+  Vec3 centroid;
+  Eigen::Matrix3d axes;
+  Vec3 spreads;
+  principal_axes(mesh, all_faces(mesh), centroid, axes, &spreads);
+  std::vector<Vec3> normals = cage_plane_normals(axes_across_round_spreads(mesh, axes, spreads));
+  if (which != CageStarts::kThirteenPlanes) normals.resize(3);
+  return starts_in_planes(mesh, normals, centroid, which);
+}
+
+std::vector<Polyline> lifting_loop_starts(const TriMesh& mesh, const Vec3& center_of_gravity, const Vec3& up_in,
+                                          CageStarts which) {
+  const Vec3 up = up_in.normalized();
+  Vec3 centroid;
+  Eigen::Matrix3d axes;
+  Vec3 spreads;
+  principal_axes(mesh, all_faces(mesh), centroid, axes, &spreads);
+  // The surface's spread in the horizontal plane: its covariance, projected.
+  const Eigen::Matrix3d flat = Eigen::Matrix3d::Identity() - up * up.transpose();
+  const Eigen::Matrix3d covariance = flat * axes * spreads.asDiagonal() * axes.transpose() * flat;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);  // ascending: up's is ~0
+  Vec3 a = eig.eigenvectors().col(2), b;
+  const double big = eig.eigenvalues()(2), small = eig.eigenvalues()(1);
+  if (big - small < kRoundSpread * big) {  // round across up: the directions its faces most face
+    Facing facing;
+    for (int f = 0; f < mesh.num_faces(); ++f) facing.normals.push_back(face_normal_scaled(mesh, f));
+    a = most_faced(facing, &up);
+  }
+  a = (a - a.dot(up) * up).normalized();
+  b = up.cross(a);
+  // Vertical planes through the plumb line, normal to the horizontal axes and their diagonals:
+  // each holds the plumb line, so a loop in it crosses the vertical plane of a two-leg bridle
+  // on both sides.
+  const std::vector<Vec3> normals = {a, b, (a + b).normalized(), (a - b).normalized()};
+  return starts_in_planes(mesh, normals, center_of_gravity, which);
 }
 
 }  // namespace ropenet

@@ -92,6 +92,21 @@ bool fits(const LoopPair& added, const std::vector<Crossing>& cage, double knot_
   return true;
 }
 
+// The loops `which` of `loops` as a net of closed ropes: each one edge from a knot at its first
+// point round to it (for the caller's test of where slings can reach them).
+RopeGraph loops_as_net(const std::vector<ClosedGeodesicResult>& loops, const std::vector<int>& which) {
+  RopeGraph net;
+  for (int l : which) {
+    RopeEdge e;
+    e.ends = {net.num_nodes(), net.num_nodes()};
+    e.kind = EdgeKind::kKeyLoop;
+    e.polyline = loops[l].loop;
+    net.nodes.push_back(e.polyline.front());
+    net.edges.push_back(std::move(e));
+  }
+  return net;
+}
+
 }  // namespace
 
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
@@ -158,13 +173,32 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   // Seeded by each loop in turn, straightest first; the cage of the most loops wins (ties: the
   // straighter seed). Seeded by the straightest alone, a loop that no other can cross cleanly
   // (a dumbbell's bar loop, whose crossings are too close together) would be the whole cage.
-  std::vector<int> chosen;
+  // Where the caller says which cages a bridle can take, those first (decision 054): a cage
+  // that holds but offers slings nothing cannot be lifted.
+  std::map<std::vector<int>, bool> lifting;
+  const auto offers_slings = [&](std::vector<int> loops) {
+    if (!options.offers_slings || loops.size() < 2) return false;
+    std::sort(loops.begin(), loops.end());
+    auto it = lifting.find(loops);
+    if (it == lifting.end()) it = lifting.emplace(loops, options.offers_slings(loops_as_net(out.loops, loops))).first;
+    return it->second;
+  };
+  std::vector<int> chosen, most;  // the cage chosen, and the cage of the most loops alone
+  bool chosen_lifts = false;
+  const int largest = std::min(options.max_loops, static_cast<int>(admitted.size()));
   for (int seed : admitted) {
     std::vector<int> grown = grow(seed);
-    if (grown.size() > chosen.size()) chosen = std::move(grown);
-    if (static_cast<int>(chosen.size()) >= std::min(options.max_loops, static_cast<int>(admitted.size()))) break;
+    const bool lifts = offers_slings(grown);
+    if (grown.size() > most.size()) most = grown;
+    if (lifts > chosen_lifts || (lifts == chosen_lifts && grown.size() > chosen.size())) {
+      chosen = std::move(grown);
+      chosen_lifts = lifts;
+    }
+    if (static_cast<int>(chosen.size()) >= largest && (chosen_lifts || !options.offers_slings)) break;
   }
   if (chosen.size() < 2) chosen.clear();
+  out.offers_slings = chosen_lifts;
+  out.choice_for_slings = chosen_lifts && chosen != most;
   out.loops_in_net = static_cast<int>(chosen.size());
   // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.
   std::sort(chosen.begin(), chosen.end());

@@ -6,7 +6,9 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
+#include "ropenet/hoist/candidates.h"
 #include "ropenet/hoist/materials.h"
+#include "ropenet/hoist/plan.h"
 #include "ropenet/network/cage_net.h"
 #include "ropenet/intake/rope_size.h"
 #include "ropenet/tighten/net_metrics.h"
@@ -52,6 +54,27 @@ std::string unwritable_reason(const TightenStats& st, const TightenOptions& used
   if (st.bent_points > 0)
     return "tightening left " + std::to_string(st.bent_points) + " rope point(s) bending in mid-air; not written";
   return "";
+}
+
+HoistOptions hoist_options(const IntakeResult& intake, const RunOptions& options) {
+  HoistOptions ho;
+  ho.material = options.material;
+  ho.rope_diameter_m = options.rope_diameter_mm / 1000.0;
+  ho.design_factor = options.design_factor;
+  ho.lift_height = options.lift_height;
+  ho.friction = options.friction;
+  ho.threads = options.threads;
+  ho.rope_radius = rope_clearance_unit(intake, options);
+  ho.meters_per_unit = intake.meters_per_unit / intake.frame.scale;
+  return ho;
+}
+
+// The rigging rules of the hoist's candidates, sampled at a knot's size: whether a cage offers
+// slings a pair needs only where its rope is, not every millimetre of it.
+CandidateOptions sling_check_candidates(const HoistOptions& ho, double knot_size) {
+  CandidateOptions c = ho.candidates;
+  c.step = std::max(c.step, 0.5 * knot_size);
+  return c;
 }
 
 void tell_hoist(const HoistResult& h, Progress* progress) {
@@ -221,10 +244,22 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   std::vector<Polyline> starts = net.cage_starts;
   for (const KeyLoop& l : net.loops.loops)
     if (l.source == LoopSource::kReinforcement) starts.push_back(l.curve.points);
-  const CageResult cage = cage_net(SurfaceDistance(intake.surface), starts, co, net.cage_settled);
+  const SurfaceDistance distance(intake.surface);
+  // The lift heights the hoist will try, so that the cage carries rope where its slings reach.
+  const HoistOptions ho = hoist_options(intake, options);
+  std::vector<double> heights = {ho.lift_height};
+  heights.insert(heights.end(), ho.other_heights.begin(), ho.other_heights.end());
+  const double top = top_along(intake.surface, intake.up);
+  if (net.cage_for_slings)
+    co.offers_slings = [&](const RopeGraph& loops) {
+      return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights,
+                                sling_check_candidates(ho, co.knot_size));
+    };
+  const CageResult cage = cage_net(distance, starts, co, net.cage_settled);
   net.cage_settled = cage.loops;
   net.cage_chosen = cage.chosen;
   net.cage_knot_loops = cage.knot_loops;
+  net.cage_choice_for_slings = cage.choice_for_slings;
   if (progress)
     for (size_t l = 0; l < cage.loops.size(); ++l)
       progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +
@@ -249,15 +284,7 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
 }
 
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress) {
-  HoistOptions ho;
-  ho.material = options.material;
-  ho.rope_diameter_m = options.rope_diameter_mm / 1000.0;
-  ho.design_factor = options.design_factor;
-  ho.lift_height = options.lift_height;
-  ho.friction = options.friction;
-  ho.threads = options.threads;
-  ho.rope_radius = rope_clearance_unit(intake, options);
-  ho.meters_per_unit = intake.meters_per_unit / intake.frame.scale;
+  const HoistOptions ho = hoist_options(intake, options);
   HoistResult h = plan_hoist(intake.surface, net, intake.center_of_gravity, intake.up, intake.mass_kg, ho);
   if (progress) tell_hoist(h, progress);
   return h;

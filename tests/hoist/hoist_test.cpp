@@ -350,6 +350,34 @@ TEST(HoistPlan, ALoopBesideThePlumbLineGivesPairsThatTiltTheObjectIntoTheSlingsP
   }
 }
 
+// A closed rope round a sphere (radius r) in the plane through its centre with normal `normal`:
+// one edge from a knot round to it.
+RopeGraph ring_net(const Vec3& normal, double r) {
+  const Vec3 a = normal.unitOrthogonal(), b = normal.normalized().cross(a);
+  RopeGraph net;
+  RopeEdge e;
+  for (int i = 0; i <= 400; ++i) e.polyline.push_back(r * (std::cos(2 * M_PI * i / 400) * a + std::sin(2 * M_PI * i / 400) * b));
+  e.ends = {0, 0};
+  net.nodes = {e.polyline.front()};
+  net.edges = {e};
+  return net;
+}
+
+// Where a bridle can take a net (decision 054): a sphere's equator has no rope above its
+// centre of gravity, a belt tipped 20° from level none where a 45–60° sling to a hook over the
+// top clears the sphere; a ring over the top has a pair at one of the lift heights.
+TEST(HoistPlan, OnlyANetWithRopeWhereSlingsReachOffersAnAnchorPair) {
+  const TriMesh sphere = uv_sphere(128);
+  const TriangleTree tree(sphere);
+  const double r = 0.5 + 0.005, top = 0.5;
+  const Vec3 cog = Vec3::Zero(), up(0, 0, 1);
+  const std::vector<double> heights = {0.3, 0.2, 0.1, 0.05, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0};
+  EXPECT_FALSE(offers_anchor_pair(ring_net(up, r), tree, cog, up, top, heights));
+  EXPECT_FALSE(offers_anchor_pair(ring_net(Vec3(0, std::sin(M_PI / 9), std::cos(M_PI / 9)), r), tree, cog, up, top, heights));
+  EXPECT_TRUE(offers_anchor_pair(ring_net(Vec3::UnitX(), r), tree, cog, up, top, heights));
+  EXPECT_FALSE(offers_anchor_pair(ring_net(Vec3::UnitX(), r), tree, cog, up, top, {}));  // no height, no hook
+}
+
 // Where a net has no anchors on one side, reinforcement lays a loop over the object's top above
 // its centre of gravity: on a sphere that is its pole; through a ring's hole the plumb line
 // meets nothing.

@@ -155,6 +155,72 @@ TEST(CageNet, ACubesSectionsAreBeltsAcrossItsFacesHoweverItIsTurned) {
   }
 }
 
+// A great circle round the sphere about `axis` (a closed geodesic).
+Polyline great_circle(const Vec3& axis) { return loop_about(axis.normalized(), 0); }
+
+// Where the caller's test says which cages slings can take (here: rope within a tenth of the
+// radius of the top), a cage it accepts is chosen over the one the loops alone would give: of
+// two loops low round the sphere and one over its top, at most two loops, the cage keeps the
+// one over the top, though it is the least straight.
+TEST(CageNet, ACageSlingsCanReachIsChosenOverOneTheyCannot) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double tip = 20 * M_PI / 180;
+  // The loop over the top wobbles and is taken as it starts (no steps), so it is the least
+  // straight: seeded by the straightest, the cage is the two low loops.
+  const std::vector<Polyline> starts = {great_circle(Vec3::UnitZ()),
+                                        great_circle(Vec3(std::sin(tip), 0, std::cos(tip))),
+                                        loop_about(Vec3::UnitY(), 0.05)};
+  CageOptions o = cage_options();
+  o.max_loops = 2;
+  o.geodesic.max_steps = 0;
+  const CageResult plain = cage_net(distance, starts, o);
+  ASSERT_FALSE(plain.graph.nodes.empty()) << plain.why_not;
+  EXPECT_EQ(plain.chosen, (std::vector<int>{0, 1}));  // the first two: the test below changes it
+  EXPECT_FALSE(plain.offers_slings);
+  int asked = 0;
+  o.offers_slings = [&](const RopeGraph& loops) {
+    ++asked;
+    for (const RopeEdge& e : loops.edges)
+      for (const Vec3& p : e.polyline)
+        if (p.z() > 0.45) return true;
+    return false;
+  };
+  const CageResult lifting = cage_net(distance, starts, o);
+  ASSERT_FALSE(lifting.graph.nodes.empty()) << lifting.why_not;
+  EXPECT_GT(asked, 0);
+  EXPECT_TRUE(lifting.offers_slings);
+  ASSERT_EQ(lifting.chosen.size(), 2u);
+  EXPECT_EQ(lifting.chosen.back(), 2);
+  EXPECT_EQ(lifting.graph.num_nodes(), 2);
+}
+
+// The lifting loops' starts lie in vertical planes through the plumb line (through the centre
+// of gravity, not the surface's centroid: the mug's handle moves it) and run over the top.
+TEST(CageNet, LiftingLoopsRunOverTheTopInVerticalPlanesThroughThePlumbLine) {
+  const TriMesh shape = make_shape("mug");
+  const TriMesh mesh = to_unit_frame(shape, frame_of_box(bounding_box(shape)));
+  const Vec3 up = Vec3::UnitZ(), cog(0.03, -0.02, -0.05);  // off the centroid on purpose
+  double top = -1e300;
+  for (int v = 0; v < mesh.num_vertices(); ++v) top = std::max(top, mesh.vertex(v).dot(up));
+  const std::vector<Polyline> starts = lifting_loop_starts(mesh, cog, up, CageStarts::kPrincipalHulls);
+  ASSERT_EQ(starts.size(), 4u);
+  for (const Polyline& s : starts) {
+    Vec3 centre = Vec3::Zero(), area = Vec3::Zero();
+    for (const Vec3& p : s) centre += p / static_cast<double>(s.size());
+    for (size_t i = 0; i + 1 < s.size(); ++i) area += (s[i] - centre).cross(s[i + 1] - centre);
+    const Vec3 normal = area.normalized();
+    EXPECT_NEAR(normal.dot(up), 0, 1e-9);  // a vertical plane ...
+    double off = 0, highest = -1e300;
+    for (const Vec3& p : s) {
+      off = std::max(off, std::abs((p - cog).dot(normal)));  // ... through the centre of gravity
+      highest = std::max(highest, p.dot(up));
+    }
+    EXPECT_LT(off, 1e-9);
+    EXPECT_GT(highest, top - 0.05);
+  }
+}
+
 TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {
   const TriMesh mesh = unit_sphere();
   const SurfaceDistance distance(mesh);

@@ -164,7 +164,7 @@ TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHu
   ASSERT_TRUE(p.has_value());
   EXPECT_EQ(p->kind, Proposal::Kind::kCage);
   EXPECT_EQ(p->first_stage(), Stage::kField);
-  EXPECT_EQ(p->cage_starts.size(), 3u);  // a sphere's three sections through its centre
+  EXPECT_EQ(p->cage_starts.size(), 7u);  // a sphere's three sections through its centre, four lifting loops
   for (const Polyline& start : p->cage_starts) EXPECT_NEAR(polyline_length(start), 2 * M_PI * 0.5, 0.05);
   for (const KeyLoop& l : p->add_loops) EXPECT_EQ(l.source, LoopSource::kFallback);
   NetState cage_slides = slides;
@@ -172,11 +172,11 @@ TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHu
   EXPECT_FALSE(repair.judge(slides, cage_slides, *p, 0.1));  // kept only if it holds
   const Proposal hulls = *repair.next(slides);               // then from the sections' hulls
   EXPECT_EQ(hulls.kind, Proposal::Kind::kCage);
-  EXPECT_EQ(hulls.cage_starts.size(), 3u);
+  EXPECT_EQ(hulls.cage_starts.size(), 7u);
   EXPECT_FALSE(repair.judge(slides, cage_slides, hulls, 0.1));
-  const Proposal planes = *repair.next(slides);  // then from 13 planes: on a sphere, 13 great circles
+  const Proposal planes = *repair.next(slides);  // then from 13 planes: on a sphere, 13 great circles (and 4)
   EXPECT_EQ(planes.kind, Proposal::Kind::kCage);
-  EXPECT_EQ(planes.cage_starts.size(), 13u);
+  EXPECT_EQ(planes.cage_starts.size(), 17u);
   for (const Polyline& start : planes.cage_starts) EXPECT_NEAR(polyline_length(start), 2 * M_PI * 0.5, 0.05);
   EXPECT_FALSE(repair.judge(slides, cage_slides, planes, 0.1));
   EXPECT_FALSE(repair.next(slides).has_value());  // once: nothing else for a net whose plan is not in question
@@ -264,6 +264,37 @@ TEST(Repair, ACageThatDoesNotSettleIsMadeAgainWithoutTheLoopThroughMostOfItsUnse
   EXPECT_TRUE(next.cage_left_out.empty());
   EXPECT_EQ(next.cage_max_loops, first.cage_max_loops);
   EXPECT_TRUE(next.cage_settled.empty());
+}
+
+// A cage chosen for its lifting loop over the cage of the most loops (decision 054) that does not
+// hold: once every start's first cage was tried, the cage of the most loops from the same
+// start, its loops as settled; not where the choice was the same, nor for a cage made again
+// without a loop.
+TEST(Repair, ACageChosenForItsLiftingLoopThatDoesNotHoldIsFollowedByTheCageOfTheMostLoops) {
+  const TriMesh sphere = make_shape("sphere");
+  NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(20));
+  const NetState net = unsettled_net();
+  const Proposal sections = *repair.next(net);
+  ASSERT_EQ(sections.kind, Proposal::Kind::kCage);
+  EXPECT_TRUE(sections.cage_for_slings);
+  NetState chosen_for_slings = failed_cage(2);
+  chosen_for_slings.cage_choice_for_slings = true;
+  ASSERT_FALSE(repair.judge(net, chosen_for_slings, sections, 0.1));
+  const Proposal hulls = *repair.next(net);  // the next start first
+  EXPECT_TRUE(hulls.cage_for_slings);
+  EXPECT_TRUE(hulls.cage_settled.empty());
+  ASSERT_FALSE(repair.judge(net, failed_cage(2), hulls, 0.1));  // the same choice either way
+  const Proposal planes = *repair.next(net);
+  EXPECT_TRUE(planes.cage_for_slings);
+  EXPECT_EQ(planes.cage_max_loops, 3);
+  ASSERT_FALSE(repair.judge(net, failed_cage(2), planes, 0.1));
+  const Proposal most = *repair.next(net);
+  EXPECT_EQ(most.kind, Proposal::Kind::kCage);
+  EXPECT_FALSE(most.cage_for_slings);
+  EXPECT_EQ(most.cage_starts.size(), sections.cage_starts.size());  // the first start's
+  EXPECT_EQ(most.cage_settled.size(), 2u);                          // as settled
+  ASSERT_FALSE(repair.judge(net, chosen_for_slings, most, 0.1));    // not proposed again
+  EXPECT_FALSE(repair.next(net).has_value());
 }
 
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {

@@ -61,4 +61,11 @@ struct CandidateSet {
 CandidateSet find_anchor_pairs(const RopeGraph& net, const TriangleTree& object, const Vec3& center_of_gravity,
                                const Vec3& lift_point, const Vec3& up, const CandidateOptions& options = {});
 
+/// Whether `net` carries rope where a bridle can take it: an anchor pair of find_anchor_pairs
+/// for a lift point at one of `heights` above `top` (the object's highest point along `up`) on
+/// the plumb line through the centre of gravity. The cage is chosen with it (decision 054).
+bool offers_anchor_pair(const RopeGraph& net, const TriangleTree& object, const Vec3& center_of_gravity,
+                        const Vec3& up, double top, const std::vector<double>& heights,
+                        const CandidateOptions& options = {});
+
 }  // namespace ropenet

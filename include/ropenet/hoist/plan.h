@@ -54,6 +54,9 @@ struct HoistResult {
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options);
 
+/// The object's highest point along `up` (its vertices' largest x·up): lift heights are above it.
+double top_along(const TriMesh& surface, const Vec3& up);
+
 /// Where the plumb line through the centre of gravity enters the object from above: the top of
 /// the object over its centre of gravity. A net with no rope there may have no anchors on one
 /// side of the plumb line; a loop through this point crosses it on both. None if the line

@@ -43,6 +43,13 @@ enum class CageStarts {
 /// instead, the sections settled into cages that held less often; a loop beside the plumb line
 /// still gives slings a pair, the object hanging a little tilted.)
 std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which);
+/// Lifting loops for the cage (decision 054): the same kinds of start in four vertical planes
+/// through the plumb line (through `center_of_gravity` along `up`), normal to the surface's
+/// horizontal principal axes and their diagonals (where its horizontal spread is round, to the
+/// direction its faces most face). A loop in such a plane runs over the top of the object on
+/// both sides of the plumb line, where a two-leg bridle's slings reach it.
+std::vector<Polyline> lifting_loop_starts(const TriMesh& mesh, const Vec3& center_of_gravity, const Vec3& up,
+                                          CageStarts which);
 /// The same from an SDF already computed (only the clustering or the loop rules change).
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
                                   const KeyLoopsOptions& options = {});

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -32,6 +33,9 @@ struct CageOptions {
   int max_loops = std::numeric_limits<int>::max();
   /// Starts (indices) whose loops may not enter: a loop left out of a cage that did not hold.
   std::vector<int> left_out;
+  /// Whether a bridle can take a set of loops (given as a net, each loop one closed edge); where
+  /// set, a cage it accepts is chosen over any it does not (decision 054).
+  std::function<bool(const RopeGraph& loops)> offers_slings;
 };
 
 struct CageResult {
@@ -40,6 +44,8 @@ struct CageResult {
   int loops_in_net = 0;              ///< loops in the cage (the others are left out)
   std::vector<int> chosen;           ///< the loops in the cage (indices of the starts), ascending
   std::vector<std::array<int, 2>> knot_loops;  ///< per knot of `graph`, the two loops crossing there
+  bool offers_slings = false;        ///< CageOptions::offers_slings accepts the cage
+  bool choice_for_slings = false;    ///< ... and without that test another cage would have been chosen
   std::string why_not;               ///< why there is no net, if there is none
 };
 
@@ -49,7 +55,8 @@ struct CageResult {
 /// from each as a seed in turn (straightest first): a loop joins if it crosses a loop already in
 /// it and fits (its crossings two knot sizes from every other crossing, no touch away from
 /// them), up to `max_loops`; the cage of the most loops is kept (ties: the straighter seed);
-/// knots at its crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
+/// knots at its crossings; where `offers_slings` is set, a cage it accepts wins over any it does
+/// not. No net (`why_not`) if fewer than two loops are straight enough or no two of them
 /// cross cleanly at two places.
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
                     const std::vector<ClosedGeodesicResult>& settled = {});
