@@ -2,6 +2,7 @@
 #include "ropenet/intake/intake.h"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "backends/cgal/cgal_backend.h"
@@ -89,6 +90,43 @@ double extent_along(const TriMesh& mesh, const Vec3& axis) {
   return hi - lo;
 }
 
+// Largest extent across `up`, over horizontal directions 15° apart (the width a rigger would
+// measure, nearly whatever the object's turn about up).
+double width_across(const TriMesh& mesh, const Vec3& up) {
+  const Vec3 a = up.unitOrthogonal(), b = up.cross(a);
+  double widest = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double phi = M_PI * k / 12;
+    widest = std::max(widest, extent_along(mesh, std::cos(phi) * a + std::sin(phi) * b));
+  }
+  return widest;
+}
+
+std::string figure(double x, int digits) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << x;
+  return o.str();
+}
+
+// Where no mass is given, the object's size and mass are assumed (--height-m or 1 m, times the
+// density): a flat mesh read with the wrong up axis, or an assumed mass past what this kind of
+// lift is for, stops here with what to give instead (issue [3/5], "plausible inputs").
+void check_assumed_size(const std::string& source, const TriMesh& model, const IntakeOptions& o, double extent_up,
+                        double height_m, double mass_kg) {
+  const double width = width_across(model, o.up);
+  const std::string give = "; give the right --up, the object's --height-m, or its --mass-kg";
+  if (extent_up < kFlatAspect * width)
+    throw InputError(source, 0,
+                     "the object is " + figure(width / std::max(extent_up, 1e-300), 0) +
+                         " times as wide as it is tall along the up axis (" + figure(o.up.x(), 2) + "," +
+                         figure(o.up.y(), 2) + "," + figure(o.up.z(), 2) + "): a flat mesh, or the wrong up axis" + give);
+  if (mass_kg > kMaxAssumedMassKg)
+    throw InputError(source, 0,
+                     "the assumed mass is " + figure(mass_kg / 1000, 1) + " t (" + figure(o.density_kg_m3, 0) +
+                         " kg/m3 at a height of " + figure(height_m, 2) + " m), over " +
+                         figure(kMaxAssumedMassKg / 1000, 0) + " t" + give);
+}
+
 void check_options(const IntakeOptions& o) {
   if (o.target_faces < 200 || o.target_faces > 5000000)
     throw UsageError("--target-faces must be between 200 and 5000000");
@@ -160,6 +198,8 @@ IntakeResult compute_intake(const RawMesh& raw, const IntakeOptions& options, Pr
   const double extent_model = extent_along(repaired.mesh, options.up);
   if (options.unit_m) {
     r.meters_per_unit = *options.unit_m;
+  } else if (!options.height_m && raw.format == "shape") {
+    r.meters_per_unit = 1;  // the built-in objects are modelled in metres (`ropenet shapes`)
   } else {
     const double height = options.height_m.value_or(1.0);
     if (!(extent_model > 0))
@@ -171,6 +211,9 @@ IntakeResult compute_intake(const RawMesh& raw, const IntakeOptions& options, Pr
   r.volume_m3 = mp.volume * std::pow(meters_per_unit_frame, 3);
   r.center_of_gravity = mp.centroid;
   r.mass_kg = options.mass_kg.value_or(options.density_kg_m3 * r.volume_m3);
+  r.mass_assumed = !options.mass_kg;
+  if (r.mass_assumed)
+    check_assumed_size(raw.source, repaired.mesh, options, extent_model, extent_model * r.meters_per_unit, r.mass_kg);
   for (const auto& n : r.notes)
     if (progress) progress->note(n);
   return r;

@@ -183,13 +183,12 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
     if (it == lifting.end()) it = lifting.emplace(loops, options.offers_slings(loops_as_net(out.loops, loops))).first;
     return it->second;
   };
-  std::vector<int> chosen, most;  // the cage chosen, and the cage of the most loops alone
+  std::vector<int> chosen;
   bool chosen_lifts = false;
   const int largest = std::min(options.max_loops, static_cast<int>(admitted.size()));
   for (int seed : admitted) {
     std::vector<int> grown = grow(seed);
     const bool lifts = offers_slings(grown);
-    if (grown.size() > most.size()) most = grown;
     if (lifts > chosen_lifts || (lifts == chosen_lifts && grown.size() > chosen.size())) {
       chosen = std::move(grown);
       chosen_lifts = lifts;
@@ -198,7 +197,6 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   }
   if (chosen.size() < 2) chosen.clear();
   out.offers_slings = chosen_lifts;
-  out.choice_for_slings = chosen_lifts && chosen != most;
   out.loops_in_net = static_cast<int>(chosen.size());
   // The knots in the order of the starts (pairs of loops in turn), whatever order they joined in.
   std::sort(chosen.begin(), chosen.end());

@@ -87,7 +87,6 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
       next.cage_max_loops = p.cage_max_loops;
       next.cage_left_out = p.cage_left_out;
       next.cage_settled = p.cage_settled;
-      next.cage_for_slings = p.cage_for_slings;
       break;
     case Proposal::Kind::kRemakeAround:
       if (p.replace_loops)

@@ -250,16 +250,14 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   std::vector<double> heights = {ho.lift_height};
   heights.insert(heights.end(), ho.other_heights.begin(), ho.other_heights.end());
   const double top = top_along(intake.surface, intake.up);
-  if (net.cage_for_slings)
-    co.offers_slings = [&](const RopeGraph& loops) {
-      return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights,
-                                sling_check_candidates(ho, co.knot_size));
-    };
+  co.offers_slings = [&](const RopeGraph& loops) {
+    return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights,
+                              sling_check_candidates(ho, co.knot_size));
+  };
   const CageResult cage = cage_net(distance, starts, co, net.cage_settled);
   net.cage_settled = cage.loops;
   net.cage_chosen = cage.chosen;
   net.cage_knot_loops = cage.knot_loops;
-  net.cage_choice_for_slings = cage.choice_for_slings;
   if (progress)
     for (size_t l = 0; l < cage.loops.size(); ++l)
       progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +

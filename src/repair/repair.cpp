@@ -249,20 +249,6 @@ void NetRepair::propose_cage_without_a_loop(const NetState& tried, const Proposa
   queue_.push_front(std::move(p));
 }
 
-// A cage chosen for its lifting loop that did not hold (decision 054), from one of the starts
-// (not a cage made again without a loop): the same starts, settled as they were, chosen for
-// the most loops alone, as the cage was before slings were asked of it. Tried after every
-// start's cage a bridle can reach: a net that holds but cannot be lifted is written, and says so.
-void NetRepair::propose_cage_of_most_loops(const NetState& tried, const Proposal& cage) {
-  if (!cage.cage_for_slings || !cage.cage_left_out.empty() || !tried.cage_choice_for_slings) return;
-  Proposal p = cage;
-  p.cage_for_slings = false;
-  p.cage_settled = tried.cage_settled;
-  p.reason = "the cage chosen for its lifting loop did not hold (" + net_outcome(tried) + ")";
-  p.text = "make the cage again of the most loops that cross cleanly, whether slings can reach it or not";
-  queue_.push_back(std::move(p));
-}
-
 // Key loops that gave no net at all: the fallback loops alone, from the cross field on.
 void NetRepair::propose_sections(const NetState& current) {
   if (!scene_.surface) return;
@@ -298,10 +284,7 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   a.outcome = std::string(keep ? "kept: " : "not kept: ") + net_outcome(tried);
   a.seconds = seconds;
   attempts_.push_back(std::move(a));
-  if (!keep && proposal.kind == Proposal::Kind::kCage) {
-    propose_cage_without_a_loop(tried, proposal);
-    propose_cage_of_most_loops(tried, proposal);
-  }
+  if (!keep && proposal.kind == Proposal::Kind::kCage) propose_cage_without_a_loop(tried, proposal);
   if (keep) {
     queue_.clear();
     exhausted_ = false;

@@ -61,6 +61,7 @@ json object_json(const RunResult& r) {
           {"target_edge_unit", in.target_edge_unit},
           {"volume_m3", in.volume_m3},
           {"mass_kg", in.mass_kg},
+          {"mass_assumed", in.mass_assumed},
           {"center_of_gravity", vec(in.frame.to_model(in.center_of_gravity))}};
 }
 

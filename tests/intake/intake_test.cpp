@@ -81,7 +81,47 @@ TEST(Intake, HeightUnitsAndMassOptions) {
   EXPECT_NEAR(compute_intake(capsule, dense).mass_kg, 1000 * compute_intake(capsule).volume_m3, 1e-9);
   IntakeOptions sideways;  // x up: the capsule is 0.4 m wide, so 1 m along x scales it 2.5×
   sideways.up = Vec3::UnitX();
+  sideways.height_m = 1.0;
   EXPECT_NEAR(compute_intake(capsule, sideways).meters_per_unit, 2.5, 1e-2);
+  // Given no size, a built-in object keeps the metres it is modelled in, whatever its up.
+  sideways.height_m.reset();
+  EXPECT_DOUBLE_EQ(compute_intake(capsule, sideways).meters_per_unit, 1.0);
+}
+
+// Where the mass is assumed (density × volume at the height given, 1 m if none), a plate 50
+// times as wide as it is thick along up — a flat mesh, or one read with the wrong up axis — and
+// a solid past 10 t are refused as bad input naming what to give; given the mass, or the right
+// up, they are taken (issue [3/5], plausible inputs).
+TEST(Intake, AnAssumedMassOfAFlatOrTooHeavyObjectIsRefusedUnlessTheMassIsGiven) {
+  RawMesh plate = load_input("shape:cube");  // side 1 m
+  for (Vec3& p : plate.points) p.z() *= 0.02;
+  try {
+    compute_intake(plate);
+    ADD_FAILURE() << "a flat plate was taken with an assumed mass";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* option : {"--up", "--height-m", "--mass-kg"}) EXPECT_NE(m.find(option), std::string::npos) << m;
+  }
+  IntakeOptions weighed;
+  weighed.mass_kg = 40;
+  const IntakeResult given = compute_intake(plate, weighed);
+  EXPECT_FALSE(given.mass_assumed);
+  EXPECT_DOUBLE_EQ(given.mass_kg, 40);
+  IntakeOptions on_edge;
+  on_edge.up = Vec3::UnitX();
+  const IntakeResult stood = compute_intake(plate, on_edge);
+  EXPECT_TRUE(stood.mass_assumed);
+  EXPECT_NEAR(stood.mass_kg, 2000 * 0.02, 1.0);
+
+  const RawMesh cube = load_input("shape:cube");
+  IntakeOptions tall;
+  tall.height_m = 2.0;  // 8 m3 of stone: 16 t
+  EXPECT_THROW(compute_intake(cube, tall), InputError);
+  tall.density_kg_m3 = 1000;  // 8 t
+  EXPECT_NEAR(compute_intake(cube, tall).mass_kg, 8000, 50);
+  tall.density_kg_m3 = 2000;
+  tall.mass_kg = 16000;
+  EXPECT_DOUBLE_EQ(compute_intake(cube, tall).mass_kg, 16000);
 }
 
 TEST(Intake, BadOptionsAreUsageErrors) {

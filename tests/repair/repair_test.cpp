@@ -266,37 +266,6 @@ TEST(Repair, ACageThatDoesNotSettleIsMadeAgainWithoutTheLoopThroughMostOfItsUnse
   EXPECT_TRUE(next.cage_settled.empty());
 }
 
-// A cage chosen for its lifting loop over the cage of the most loops (decision 054) that does not
-// hold: once every start's first cage was tried, the cage of the most loops from the same
-// start, its loops as settled; not where the choice was the same, nor for a cage made again
-// without a loop.
-TEST(Repair, ACageChosenForItsLiftingLoopThatDoesNotHoldIsFollowedByTheCageOfTheMostLoops) {
-  const TriMesh sphere = make_shape("sphere");
-  NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(20));
-  const NetState net = unsettled_net();
-  const Proposal sections = *repair.next(net);
-  ASSERT_EQ(sections.kind, Proposal::Kind::kCage);
-  EXPECT_TRUE(sections.cage_for_slings);
-  NetState chosen_for_slings = failed_cage(2);
-  chosen_for_slings.cage_choice_for_slings = true;
-  ASSERT_FALSE(repair.judge(net, chosen_for_slings, sections, 0.1));
-  const Proposal hulls = *repair.next(net);  // the next start first
-  EXPECT_TRUE(hulls.cage_for_slings);
-  EXPECT_TRUE(hulls.cage_settled.empty());
-  ASSERT_FALSE(repair.judge(net, failed_cage(2), hulls, 0.1));  // the same choice either way
-  const Proposal planes = *repair.next(net);
-  EXPECT_TRUE(planes.cage_for_slings);
-  EXPECT_EQ(planes.cage_max_loops, 3);
-  ASSERT_FALSE(repair.judge(net, failed_cage(2), planes, 0.1));
-  const Proposal most = *repair.next(net);
-  EXPECT_EQ(most.kind, Proposal::Kind::kCage);
-  EXPECT_FALSE(most.cage_for_slings);
-  EXPECT_EQ(most.cage_starts.size(), sections.cage_starts.size());  // the first start's
-  EXPECT_EQ(most.cage_settled.size(), 2u);                          // as settled
-  ASSERT_FALSE(repair.judge(net, chosen_for_slings, most, 0.1));    // not proposed again
-  EXPECT_FALSE(repair.next(net).has_value());
-}
-
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {
   NetRepair repair(NetRepairScene{}, options(10));
   NetState net = unsettled_net();

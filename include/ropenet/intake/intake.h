@@ -38,9 +38,18 @@ struct IntakeResult {
   double meters_per_unit = 1;        ///< metres per MODEL unit
   double volume_m3 = 0;              ///< of the solid bounded by `surface`
   double mass_kg = 0;
+  bool mass_assumed = false;         ///< from the density, not given (--mass-kg)
   Vec3 center_of_gravity = Vec3::Zero();  ///< unit frame (volume centroid, uniform density)
   std::vector<std::string> notes;    ///< decisions worth a log line
 };
+
+/// Where the mass is assumed (no --mass-kg, the size from --height-m or 1 m): an object whose
+/// extent along up is under this share of its width is taken for a flat mesh, or one read with
+/// the wrong up axis, and refused (exit 3) ...
+constexpr double kFlatAspect = 1.0 / 20;
+/// ... and so is an assumed mass over this: past what a rope-net lift is for, and most often a
+/// wrong size or up axis (a plate read on edge at 1 m height).
+constexpr double kMaxAssumedMassKg = 10000;
 
 /// Parses --up: "x", "y", "z", "-x", "+y", ... or "a,b,c". Throws UsageError.
 Vec3 parse_up(const std::string& text);

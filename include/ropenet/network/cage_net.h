@@ -45,7 +45,6 @@ struct CageResult {
   std::vector<int> chosen;           ///< the loops in the cage (indices of the starts), ascending
   std::vector<std::array<int, 2>> knot_loops;  ///< per knot of `graph`, the two loops crossing there
   bool offers_slings = false;        ///< CageOptions::offers_slings accepts the cage
-  bool choice_for_slings = false;    ///< ... and without that test another cage would have been chosen
   std::string why_not;               ///< why there is no net, if there is none
 };
 

@@ -48,10 +48,6 @@ struct NetState {
   std::vector<Polyline> cage_starts;  ///< the cage's loops as they start (its reinforcement loops are added)
   int cage_max_loops = 0;             ///< at most this many of them in the cage (0: as many as fit)
   std::vector<int> cage_left_out;     ///< starts whose loops may not enter (loops of a cage that did not hold)
-  /// The cage a bridle can reach is chosen first (decision 054); false: the most loops alone.
-  bool cage_for_slings = true;
-  /// Once the cage is made: whether that choice differs from the most loops alone.
-  bool cage_choice_for_slings = false;
   /// Once the cage is made: each start as settled (the first ones may come settled from the
   /// proposal), the loops in the cage and, per knot, the two loops crossing there.
   std::vector<ClosedGeodesicResult> cage_settled;
@@ -85,7 +81,6 @@ struct Proposal {
   int cage_max_loops = 0;             ///< kCage: at most this many loops in the cage (0: as many as fit)
   std::vector<int> cage_left_out;     ///< kCage: starts whose loops may not enter
   std::vector<ClosedGeodesicResult> cage_settled;  ///< kCage: the starts already settled (a cage made again)
-  bool cage_for_slings = true;        ///< kCage: the cage a bridle can reach first (decision 054)
   std::string reason;                 ///< what is wrong with the current net
   std::string text;                   ///< what the try changes, for a person
   Stage first_stage() const;
@@ -140,7 +135,6 @@ class NetRepair {
   void propose_shortest(const NetState& current);
   void propose_cage(const NetState& current);
   void propose_cage_without_a_loop(const NetState& tried, const Proposal& cage);
-  void propose_cage_of_most_loops(const NetState& tried, const Proposal& cage);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
