@@ -263,16 +263,30 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
   return out;
 }
 
+bool ropes_lie_on_each_other(const RopeEdge& a, const RopeEdge& b, double radius) {
+  const bool same_knots = (a.ends[0] == b.ends[0] && a.ends[1] == b.ends[1]) ||
+                          (a.ends[0] == b.ends[1] && a.ends[1] == b.ends[0]);
+  if (!same_knots) return false;
+  const auto within = [&](const RopeEdge& from, const RopeEdge& to) {
+    for (const Vec3& p : from.polyline)
+      if (squared_distance_to_polyline(p, to.polyline) > 4 * radius * radius) return false;
+    return true;
+  };
+  return within(a, b) && within(b, a);
+}
+
 std::optional<std::pair<int, int>> ropes_meeting_away_from_knots(const RopeGraph& net, double radius, double knot_size) {
   const auto away = [&](const RopeEdge& e, const Vec3& p) {
     return (p - net.nodes[e.ends[0]]).norm() > knot_size && (p - net.nodes[e.ends[1]]).norm() > knot_size;
   };
   for (int a = 0; a < net.num_edges(); ++a)
-    for (int b = a + 1; b < net.num_edges(); ++b)
+    for (int b = a + 1; b < net.num_edges(); ++b) {
+      if (ropes_lie_on_each_other(net.edges[a], net.edges[b], radius)) return std::make_pair(a, b);
       for (const Vec3& p : net.edges[a].polyline)
         if (away(net.edges[a], p) && away(net.edges[b], p) &&
             squared_distance_to_polyline(p, net.edges[b].polyline) <= radius * radius)
           return std::make_pair(a, b);
+    }
   return std::nullopt;
 }
 

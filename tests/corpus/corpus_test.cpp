@@ -21,6 +21,7 @@
 #include "ropenet/core/frame.h"
 #include "ropenet/core/polyline.h"
 #include "ropenet/hoist/candidates.h"
+#include "ropenet/network/cage_net.h"
 #include "ropenet/intake/repair.h"
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
@@ -192,21 +193,26 @@ TEST_P(Corpus, EveryCrossingOfTwoRopesIsAKnot) {
   const TriMesh& s = result().surface;
   if (doc()["selection"]["status"] == "cage") {
     // A cage is drawn round the object, not on its surface (its faces may hold the object's
-    // handles, so V − E + F is a sphere's at most): checked in space instead — away from their
-    // knots, no two ropes come within a rope's radius of each other.
+    // handles, so V − E + F is a sphere's at most): checked in space instead, in the unit frame
+    // its tolerances are stated in — away from their knots, no two ropes come within a rope's
+    // radius of each other, and no two between the same knots lie on each other all along.
     EXPECT_LE(g.num_nodes() - g.num_edges() + rotation_faces(g), 2);
+    const RopeGraph unit = unit_net(result()).graph;
     const double radius = doc()["tightening"]["rope_radius_unit"].get<double>();
     const double knot = doc()["tightening"]["knot_size_unit"].get<double>();
     const auto away_from_knots = [&](const RopeEdge& e, const Vec3& p) {
-      return (p - g.nodes[e.ends[0]]).norm() > knot && (p - g.nodes[e.ends[1]]).norm() > knot;
+      return (p - unit.nodes[e.ends[0]]).norm() > knot && (p - unit.nodes[e.ends[1]]).norm() > knot;
     };
-    for (int a = 0; a < g.num_edges(); ++a)
-      for (int b = a + 1; b < g.num_edges(); ++b)
-        for (const Vec3& p : g.edges[a].polyline) {
-          if (!away_from_knots(g.edges[a], p) || !away_from_knots(g.edges[b], p)) continue;
-          EXPECT_GT(squared_distance_to_polyline(p, g.edges[b].polyline), radius * radius)
+    for (int a = 0; a < unit.num_edges(); ++a)
+      for (int b = a + 1; b < unit.num_edges(); ++b) {
+        EXPECT_FALSE(ropes_lie_on_each_other(unit.edges[a], unit.edges[b], radius))
+            << "edges " << a << " and " << b << " lie on each other";
+        for (const Vec3& p : unit.edges[a].polyline) {
+          if (!away_from_knots(unit.edges[a], p) || !away_from_knots(unit.edges[b], p)) continue;
+          EXPECT_GT(squared_distance_to_polyline(p, unit.edges[b].polyline), radius * radius)
               << "edges " << a << " and " << b << " meet away from a knot";
         }
+      }
     return;
   }
   const int chi = s.num_vertices() - s.num_faces() / 2;

@@ -221,6 +221,34 @@ TEST(CageNet, LiftingLoopsRunOverTheTopInVerticalPlanesThroughThePlumbLine) {
   }
 }
 
+// Two crossings of a pair of loops drawn together as a cage is tightened leave two ropes between
+// the same knots on one path: refused like ropes that cross without a knot. Apart by more than a
+// rope's diameter, or between other knots, they are two ropes.
+TEST(CageNet, TwoRopesOnOnePathBetweenTheSameKnotsAreRefused) {
+  const double radius = 0.005;
+  RopeGraph net;
+  net.nodes = {Vec3(0, 0, 0), Vec3(0.02, 0, 0), Vec3(0.5, 0, 0)};
+  const auto edge = [](int a, int b, Polyline line) {
+    RopeEdge e;
+    e.ends = {a, b};
+    e.polyline = std::move(line);
+    return e;
+  };
+  const RopeEdge one = edge(0, 1, {Vec3(0, 0, 0), Vec3(0.01, 0.002, 0), Vec3(0.02, 0, 0)});
+  const RopeEdge same = edge(1, 0, {Vec3(0.02, 0, 0), Vec3(0.01, 0, 0), Vec3(0, 0, 0)});
+  const RopeEdge apart = edge(0, 1, {Vec3(0, 0, 0), Vec3(0.01, 3 * radius, 0), Vec3(0.02, 0, 0)});
+  const RopeEdge elsewhere = edge(0, 2, {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.5, 0, 0)});
+  EXPECT_TRUE(ropes_lie_on_each_other(one, same, radius));
+  EXPECT_FALSE(ropes_lie_on_each_other(one, apart, radius));
+  EXPECT_FALSE(ropes_lie_on_each_other(one, elsewhere, radius));
+  net.edges = {one, same};
+  const auto meet = ropes_meeting_away_from_knots(net, radius, 6 * radius);  // both wholly in the knots' reach
+  ASSERT_TRUE(meet.has_value());
+  EXPECT_EQ(*meet, std::make_pair(0, 1));
+  net.edges = {one, apart};
+  EXPECT_FALSE(ropes_meeting_away_from_knots(net, radius, 6 * radius).has_value());
+}
+
 TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {
   const TriMesh mesh = unit_sphere();
   const SurfaceDistance distance(mesh);

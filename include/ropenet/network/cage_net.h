@@ -64,6 +64,13 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
 /// from their knots (two ropes crossing without a knot), or none. A cage is checked with it once
 /// tightened: its edges are shortened one by one, and nothing else keeps one from sliding
 /// across another.
+/// Also two edges between the same two knots that lie on each other all along (every point of
+/// each within a rope's diameter of the other: two crossings of a pair of loops drawn together as
+/// the cage is tightened, its digon collapsed into one path that two ropes cannot share).
 std::optional<std::pair<int, int>> ropes_meeting_away_from_knots(const RopeGraph& net, double radius, double knot_size);
+
+/// Whether edges `a` and `b` join the same two knots and lie on each other all along (every
+/// point of each within 2 × `radius` of the other).
+bool ropes_lie_on_each_other(const RopeEdge& a, const RopeEdge& b, double radius);
 
 }  // namespace ropenet
