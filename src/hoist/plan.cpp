@@ -397,6 +397,13 @@ bool level_hook(const NetStatics& model, const AnchorPair& pair, double weight, 
 
 }  // namespace
 
+std::vector<double> lift_heights(const HoistOptions& opt) {
+  std::vector<double> heights = {opt.lift_height};
+  for (double h : opt.other_heights)
+    if (std::find(heights.begin(), heights.end(), h) == heights.end()) heights.push_back(h);
+  return heights;
+}
+
 double top_along(const TriMesh& surface, const Vec3& up) {
   double top = -1e300;
   for (int v = 0; v < surface.num_vertices(); ++v) top = std::max(top, surface.vertex(v).dot(up));
@@ -438,9 +445,7 @@ HoistResult plan_hoist(const TriMesh& surface, const RopeGraph& net, const Vec3&
   result.plan.center_of_gravity = cog;
   result.plan.mass_kg = mass_kg;
 
-  std::vector<double> heights = {opt.lift_height};
-  for (double h : opt.other_heights)
-    if (std::find(heights.begin(), heights.end(), h) == heights.end()) heights.push_back(h);
+  const std::vector<double> heights = lift_heights(opt);
   const double top = top_along(surface, up);
   std::vector<double> pair_ms;
   double solving_seconds = 0;

@@ -247,12 +247,11 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   const SurfaceDistance distance(intake.surface);
   // The lift heights the hoist will try, so that the cage carries rope where its slings reach.
   const HoistOptions ho = hoist_options(intake, options);
-  std::vector<double> heights = {ho.lift_height};
-  heights.insert(heights.end(), ho.other_heights.begin(), ho.other_heights.end());
+  const std::vector<double> heights = lift_heights(ho);
+  const CandidateOptions rules = sling_check_candidates(ho, co.knot_size);
   const double top = top_along(intake.surface, intake.up);
   co.offers_slings = [&](const RopeGraph& loops) {
-    return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights,
-                              sling_check_candidates(ho, co.knot_size));
+    return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights, rules);
   };
   const CageResult cage = cage_net(distance, starts, co, net.cage_settled);
   net.cage_settled = cage.loops;

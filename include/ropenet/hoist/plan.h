@@ -54,6 +54,9 @@ struct HoistResult {
 PairStatics solve_pair_statics(const TriMesh& surface, const RopeGraph& net, const AnchorPair& pair,
                                const Vec3& lift_point, const Vec3& up, double weight_n, const HoistOptions& options);
 
+/// The lift heights the plan tries, in order: `lift_height`, then the other heights not the same.
+std::vector<double> lift_heights(const HoistOptions& options);
+
 /// The object's highest point along `up` (its vertices' largest x·up): lift heights are above it.
 double top_along(const TriMesh& surface, const Vec3& up);
 
