@@ -241,12 +241,14 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
       append_between(loop, from, knots.size() == 1 ? from : to, e.polyline);
       e.polyline.push_back(g.nodes[k1]);
       g.edges.push_back(std::move(e));
+      out.edge_loops.push_back(l);
     }
   }
   if (connected_components(g) != 1) {
     out.why_not = "the loops that cross make " + std::to_string(connected_components(g)) + " separate nets";
     out.graph = {};
     out.knot_loops.clear();
+    out.edge_loops.clear();
     return out;
   }
   for (int n = 0; n < g.num_nodes(); ++n) {
@@ -255,12 +257,29 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
     if (!rot) {
       out.why_not = "two ropes leave knot " + std::to_string(n) + " in the same direction";
       out.graph = {};
-    out.knot_loops.clear();
+      out.knot_loops.clear();
+      out.edge_loops.clear();
       return out;
     }
     g.rotation.push_back(*rot);
   }
   return out;
+}
+
+StrandAtKnot more_bent_strand_at(const RopeGraph& net, int knot, const std::vector<int>& edge_loops, double reach) {
+  if (knot < 0 || knot >= net.num_nodes() || edge_loops.size() != static_cast<size_t>(net.num_edges())) return {};
+  std::map<int, std::vector<Vec3>> ropes;  // loop -> directions of its ropes leaving the knot
+  const std::vector<std::vector<HalfEdgeRef>> incident = incident_halfedges(net);
+  for (const HalfEdgeRef& h : incident[knot]) ropes[edge_loops[h.edge]].push_back(halfedge_direction(net, h, reach));
+  if (ropes.size() != 2) return {};
+  StrandAtKnot worst;
+  worst.cos_between = -2;
+  for (const auto& [loop, dirs] : ropes) {
+    if (dirs.size() != 2) return {};
+    const double c = dirs[0].dot(dirs[1]);
+    if (c > worst.cos_between) worst = {loop, c};
+  }
+  return worst;
 }
 
 bool ropes_lie_on_each_other(const RopeEdge& a, const RopeEdge& b, double radius) {

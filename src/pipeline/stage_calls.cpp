@@ -3,6 +3,7 @@
 
 #include "ropenet/core/text.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -235,6 +236,30 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   return t;
 }
 
+int folded_cage_loop(const TriMesh& surface, double clearance, const CageResult& cage) {
+  TightenOptions to;
+  to.rope_radius = clearance;
+  to.move_knots = false;
+  const TightenResult shortened = tighten_net(surface, cage.graph, to);
+  std::vector<int> folds(cage.loops.size(), 0);
+  for (int k : shortened.stats.layout_changed_knots) {
+    const int l = more_bent_strand_at(shortened.graph, k, cage.edge_loops, shortened.stats.knot_size).loop;
+    if (l >= 0) ++folds[l];
+  }
+  // A loop's two arcs between the same two knots drawn onto one path: folded at both.
+  const std::vector<RopeEdge>& edges = shortened.graph.edges;
+  for (size_t a = 0; a < edges.size(); ++a)
+    for (size_t b = a + 1; b < edges.size(); ++b)
+      if (cage.edge_loops[a] == cage.edge_loops[b] && ropes_lie_on_each_other(edges[a], edges[b], clearance))
+        folds[cage.edge_loops[a]] += 2;
+  int worst = -1;
+  for (int l = 0; l < static_cast<int>(folds.size()); ++l)
+    if (folds[l] > 0 && (worst < 0 || folds[l] > folds[worst] ||
+                         (folds[l] == folds[worst] && cage.loops[l].max_pull > cage.loops[worst].max_pull)))
+      worst = l;
+  return worst;
+}
+
 SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress) {
   CageOptions co;
   co.geodesic.clearance = rope_clearance_unit(intake, options);
@@ -256,10 +281,20 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   co.offers_slings = [&](const RopeGraph& loops) {
     return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights, rules);
   };
-  const CageResult cage = cage_net(distance, starts, co, net.cage_settled);
+  CageResult cage = cage_net(distance, starts, co, net.cage_settled);
+  // A loop whose strand folds at a knot once the arcs are shortened between the knots slides
+  // off there: the cage is grown again without it (decision 056), before any tightening.
+  for (int folded; !cage.graph.nodes.empty() && (folded = folded_cage_loop(intake.surface, co.geodesic.clearance, cage)) >= 0;) {
+    if (progress)
+      progress->note("cage loop " + std::to_string(folded) + " folds at a knot once shortened between its knots: left out");
+    co.left_out.push_back(folded);
+    net.cage_left_out.push_back(folded);
+    cage = cage_net(distance, starts, co, cage.loops);
+  }
   net.cage_settled = cage.loops;
   net.cage_chosen = cage.chosen;
   net.cage_knot_loops = cage.knot_loops;
+  net.cage_edge_loops = cage.edge_loops;
   if (progress)
     for (size_t l = 0; l < cage.loops.size(); ++l)
       progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +

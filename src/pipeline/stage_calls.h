@@ -9,6 +9,7 @@
 #include "ropenet/core/progress.h"
 #include "ropenet/repair/repair.h"
 #include "ropenet/intake/intake.h"
+#include "ropenet/network/cage_net.h"
 #include "ropenet/network/tie_in_loop.h"
 
 namespace ropenet {
@@ -29,8 +30,17 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
 /// written; `unwritable` says why it may not (empty if it may).
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
                               Progress* progress, std::string& unwritable, bool one_tension = false);
+/// The loop of `cage` to leave out where, its ropes shortened between the knots (not moved) at
+/// `clearance`, a strand folds (decision 056): a knot's ropes leave the cage's order (the more
+/// bent strand there is blamed), or a loop's two arcs between the same two knots are drawn onto
+/// one path (ropes_lie_on_each_other, which refuses the tightened cage too). Its loop is then no
+/// closed geodesic between these knots. Of the loops folding at the most knots, the least
+/// straight as settled; −1 if none folds. A strand that only bends sharply is not blamed: round
+/// a thin part the surface takes the bend, and moving the knots may balance it.
+int folded_cage_loop(const TriMesh& surface, double clearance, const CageResult& cage);
 /// The cage (network/cage_net.h) around the net's loops, as a selection of no curves; the
-/// loops as settled, those in the cage and each knot's two into `net`. Throws NoNetError.
+/// loops as settled, those in the cage and each knot's two into `net`; a loop that folds at a
+/// knot (folded_cage_loop) is left out and the cage grown again. Throws NoNetError.
 SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress);
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress);
 /// The rope's circuit (paper §5.3) into `net`, from the highest knot, and the guide.

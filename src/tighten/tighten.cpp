@@ -731,7 +731,10 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   st.holds_at_one_tension = st.sliding_knots == 0;
   for (int k = 0; k < knots; ++k) {
     const bool kept = relax.layout_kept(k);
-    if (!kept) st.layout_kept = false;
+    if (!kept) {
+      st.layout_kept = false;
+      st.layout_changed_knots.push_back(k);
+    }
     if (!kept || relax.residual(k) > opt.residual_tol) st.unsettled_knots.push_back(k);
   }
   // A net that fails only by a rope bending in mid-air: that rope's knots.

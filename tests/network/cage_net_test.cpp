@@ -257,5 +257,29 @@ TEST(CageNet, LoopsThatCrossNowhereMakeNoNet) {
   EXPECT_FALSE(cage.why_not.empty());
 }
 
+// A knot where two loops cross: loop 0 passes straight through, loop 1's ropes are 120° apart
+// (60° from straight). The more bent strand is loop 1's; paired the other way, a strand whose
+// ropes are 60° apart turns back.
+TEST(CageNet, TheMoreBentStrandAtAKnotIsTheOneThatTurnsMost) {
+  RopeGraph net;
+  net.nodes = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0.5, 0.866, 0), Vec3(0.5, -0.866, 0)};
+  const auto edge = [](int a, int b, const Vec3& pa, const Vec3& pb) {
+    RopeEdge e;
+    e.ends = {a, b};
+    e.polyline = {pa, 0.5 * (pa + pb), pb};
+    return e;
+  };
+  for (int far = 1; far <= 4; ++far) net.edges.push_back(edge(0, far, net.nodes[0], net.nodes[far]));
+  const StrandAtKnot bent = more_bent_strand_at(net, 0, {0, 0, 1, 1}, 0.1);
+  EXPECT_EQ(bent.loop, 1);
+  EXPECT_NEAR(bent.cos_between, -0.5, 1e-3);
+  EXPECT_EQ(more_bent_strand_at(net, 0, {1, 1, 0, 0}, 0.1).loop, 0);
+  const StrandAtKnot back = more_bent_strand_at(net, 0, {0, 1, 0, 1}, 0.1);  // loop 0: to +x and (0.5, 0.866)
+  EXPECT_EQ(back.loop, 0);
+  EXPECT_NEAR(back.cos_between, 0.5, 1e-3);
+  EXPECT_EQ(more_bent_strand_at(net, 0, {0, 0, 0, 1}, 0.1).loop, -1);  // not two strands of two ropes each
+  EXPECT_EQ(more_bent_strand_at(net, 0, {0, 0}, 0.1).loop, -1);        // edges without loops
+}
+
 }  // namespace
 }  // namespace ropenet

@@ -44,6 +44,7 @@ struct CageResult {
   int loops_in_net = 0;              ///< loops in the cage (the others are left out)
   std::vector<int> chosen;           ///< the loops in the cage (indices of the starts), ascending
   std::vector<std::array<int, 2>> knot_loops;  ///< per knot of `graph`, the two loops crossing there
+  std::vector<int> edge_loops;       ///< per edge of `graph`, the loop it is an arc of
   bool offers_slings = false;        ///< CageOptions::offers_slings accepts the cage
   std::string why_not;               ///< why there is no net, if there is none
 };
@@ -59,6 +60,19 @@ struct CageResult {
 /// cross cleanly at two places.
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
                     const std::vector<ClosedGeodesicResult>& settled = {});
+
+/// A loop's strand at a knot: the loop, and the cosine of the angle between its two ropes there
+/// (−1: straight through; above 0: it turns back).
+struct StrandAtKnot {
+  int loop = -1;
+  double cos_between = -1;
+};
+
+/// Of the loops crossing at `knot` (`edge_loops`: each edge's loop), the one whose strand bends
+/// more there, its ropes' directions read at `reach` along each. At one tension a knot balances
+/// only where both strands pass straight through it (decision 051), so the more bent one is what
+/// keeps it from balancing. loop −1 if the knot is not a crossing of two loops.
+StrandAtKnot more_bent_strand_at(const RopeGraph& net, int knot, const std::vector<int>& edge_loops, double reach);
 
 /// Two edges of `net` whose ropes come within `radius` of each other farther than `knot_size`
 /// from their knots (two ropes crossing without a knot), or none. A cage is checked with it once

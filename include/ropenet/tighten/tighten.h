@@ -92,6 +92,7 @@ struct TightenStats {
   double max_penetration = 0;  ///< deepest centre-line point inside the object (unit frame)
   bool converged = false;     ///< every knot under residual_tol
   bool layout_kept = true;    ///< every knot's rotation still the counter-clockwise order
+  std::vector<int> layout_changed_knots;  ///< knots whose rotation is not the order, in index order
   /// Knots whose layout changed or whose residual is over the tolerance, in index order; where
   /// there are none, both knots of every edge that bends in mid-air or is shorter than a knot.
   std::vector<int> unsettled_knots;

@@ -1,0 +1,84 @@
+// A cage loop that folds once its arcs are shortened between its knots is found and left out:
+// on a sphere, a small circle crossing the equator twice has no shortest arcs of its own between
+// those crossings (both slide onto the equator's arc), while great circles keep theirs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/stage_calls.h"
+#include "ropenet/core/frame.h"
+#include "ropenet/intake/shapes.h"
+#include "ropenet/network/cage_net.h"
+
+namespace ropenet {
+namespace {
+
+constexpr double kClearance = 0.01;
+
+TriMesh unit_sphere() {
+  const TriMesh sphere = make_shape("sphere");
+  return to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+}
+
+// The circle of the sphere of radius r whose plane is `axis` · p = offset (closed polyline).
+ClosedGeodesicResult circle(const Vec3& axis, double offset, double r, double max_pull) {
+  const Vec3 a = (std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(axis).normalized();
+  const Vec3 b = axis.cross(a);
+  const double radius = std::sqrt(r * r - offset * offset);
+  ClosedGeodesicResult c;
+  for (int i = 0; i <= 160; ++i) {
+    const double phi = 2 * M_PI * (i % 160) / 160;
+    c.loop.push_back(offset * axis + radius * (std::cos(phi) * a + std::sin(phi) * b));
+  }
+  c.max_pull = max_pull;
+  c.settled = max_pull < 0.01;
+  return c;
+}
+
+CageOptions cage_options() {
+  CageOptions o;
+  o.geodesic.clearance = kClearance;
+  o.geodesic.spacing = 0.02;
+  o.geodesic.reach = 0.06;
+  o.geodesic.tol = 0.005;
+  o.knot_size = 0.06;
+  return o;
+}
+
+CageResult cage_of(const SurfaceDistance& distance, const std::vector<ClosedGeodesicResult>& loops) {
+  std::vector<Polyline> starts;
+  for (const ClosedGeodesicResult& l : loops) starts.push_back(l.loop);
+  return cage_net(distance, starts, cage_options(), loops);
+}
+
+TEST(CageFold, ASmallCircleWhoseArcsSlideOntoTheEquatorIsTheLoopThatFolds) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double r = 0.5 + kClearance;
+  // The equator, a meridian, and a small circle 60° across (plane x = r/2) that crosses the
+  // equator at two knots 120° apart: each of its arcs between them, shortened, is the equator's.
+  const std::vector<ClosedGeodesicResult> loops = {circle(Vec3::UnitZ(), 0, r, 0), circle(Vec3::UnitX(), 0, r, 0),
+                                                   circle(Vec3::UnitX(), 0.5 * r, r, 0.3)};
+  const CageResult cage = cage_of(distance, loops);
+  ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
+  ASSERT_EQ(cage.chosen, (std::vector<int>{0, 1, 2}));
+  ASSERT_EQ(cage.graph.num_nodes(), 4);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, cage), 2);
+  // Without it, the two great circles keep their arcs: nothing folds.
+  const CageResult without = cage_of(distance, {loops[0], loops[1]});
+  ASSERT_EQ(without.graph.num_nodes(), 2);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, without), -1);
+}
+
+TEST(CageFold, ThreeGreatCirclesHaveNoLoopThatFolds) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double r = 0.5 + kClearance;
+  const CageResult cage = cage_of(distance, {circle(Vec3::UnitX(), 0, r, 0), circle(Vec3::UnitY(), 0, r, 0),
+                                             circle(Vec3::UnitZ(), 0, r, 0)});
+  ASSERT_EQ(cage.graph.num_nodes(), 6);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, cage), -1);
+}
+
+}  // namespace
+}  // namespace ropenet
