@@ -9,7 +9,6 @@
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/polyline.h"
 #include "ropenet/hoist/reinforcement_loops.h"
-#include "ropenet/network/cage_net.h"
 
 namespace ropenet {
 namespace {
@@ -232,9 +231,10 @@ void NetRepair::propose_cage(const NetState& current) {
 }
 
 // A cage of three loops or more that was not kept: the same starts, settled as they were, less
-// the loop blamed at the most of its knots that did not settle (or, where it was written, would
-// slide at one tension) — at each, the loop whose strand bends more there; ties, and a cage
-// refused with no knot to blame, the least straight.
+// the loop through the most of its knots that did not settle (or, where it was written, would
+// slide at one tension); ties, and a cage refused with no knot to blame, the least straight.
+// Both loops through such a knot are counted: blaming only the more bent strand there lost three
+// development cages that hold (decision 056).
 // A loop that cannot be joined in is left out (decision 053); the others may then hold. Tried
 // next, before the cage's other starts.
 void NetRepair::propose_cage_without_a_loop(const NetState& tried, const Proposal& cage) {
@@ -244,16 +244,10 @@ void NetRepair::propose_cage_without_a_loop(const NetState& tried, const Proposa
   if (tried.unwritable.empty())
     for (size_t k = 0; k < st.one_tension.size(); ++k)
       if (st.one_tension[k].friction_held > st.residual_tol) bad.push_back(static_cast<int>(k));
-  // At each such knot, the loop whose strand bends more there; where that cannot be read, both.
   std::vector<int> blamed(tried.cage_settled.size(), 0);
-  for (int k : bad) {
-    if (k < 0 || k >= static_cast<int>(tried.cage_knot_loops.size())) continue;
-    const int bent = more_bent_strand_at(tried.tightened->graph, k, tried.cage_edge_loops, st.knot_size).loop;
-    if (bent >= 0)
-      ++blamed[bent];
-    else
+  for (int k : bad)
+    if (k >= 0 && k < static_cast<int>(tried.cage_knot_loops.size()))
       for (int l : tried.cage_knot_loops[k]) ++blamed[l];
-  }
   int worst = -1;
   for (int l : tried.cage_chosen)
     if (worst < 0 || blamed[l] > blamed[worst] ||
