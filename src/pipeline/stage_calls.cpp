@@ -294,7 +294,6 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   net.cage_settled = cage.loops;
   net.cage_chosen = cage.chosen;
   net.cage_knot_loops = cage.knot_loops;
-  net.cage_edge_loops = cage.edge_loops;
   if (progress)
     for (size_t l = 0; l < cage.loops.size(); ++l)
       progress->note("loop " + std::to_string(l) + (cage.loops[l].settled ? " settled straight" : " not straight") +

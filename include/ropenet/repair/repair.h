@@ -53,7 +53,6 @@ struct NetState {
   std::vector<ClosedGeodesicResult> cage_settled;
   std::vector<int> cage_chosen;
   std::vector<std::array<int, 2>> cage_knot_loops;
-  std::vector<int> cage_edge_loops;   ///< per edge of the cage, the loop it is an arc of
   std::optional<SelectResult> selection;  ///< the chosen net, untightened
   std::optional<TightenResult> tightened; ///< once tightened (written only if `unwritable` is empty)
   std::string unwritable;             ///< why the tightened net may not be written (DESIGN §6)
