@@ -21,6 +21,9 @@ namespace ropenet {
 // Levenberg–Marquardt steps that settle a cage's knots at one tension after its edges are
 // shortened (TightenOptions::one_tension_steps): its loops are straight already, so few.
 constexpr int kCageSettleSteps = 30;
+// Newton steps of the whole net at once before the knot moves (TightenOptions::joint_steps),
+// in the second tightening of a net the knot moves alone do not settle at one tension.
+constexpr int kJointSteps = 200;
 namespace {
 
 // Tightness (eq. 14) and penetration of the tightened net, into its stats.
@@ -198,24 +201,21 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
   return sel;
 }
 
-TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
-                              Progress* progress, std::string& unwritable, bool one_tension) {
-  TightenOptions to;
-  to.rope_radius = rope_clearance_unit(intake, options);
-  to.friction = options.friction;
-  if (one_tension) {  // a cage's knots balance at one tension: settled as they are judged
-    to.tension_ratio = 1;
-    to.one_tension_steps = kCageSettleSteps;
-  }
+namespace {
+
+// One tightening of `net` with `to`; `unwritable` says why its result may not be written.
+TightenResult tighten_once(const IntakeResult& intake, const RopeGraph& net, const TightenOptions& to,
+                           Progress* progress, std::string& unwritable, bool one_tension) {
   TightenResult t = tighten_net(intake.surface, net, to);
   const TightenStats& st = t.stats;
   if (progress) {
+    std::string how = std::to_string(st.rounds) + " rounds of knot moves";
+    if (to.joint_steps > 0)
+      how = std::to_string(st.joint_steps) + " whole-net steps (" + (st.joint_converged ? "settled" : "not settled") +
+            "), " + how;
     progress->note("rope " + std::to_string(st.length_before).substr(0, 6) + " → " +
                    std::to_string(st.length_after).substr(0, 6) + " (unit frame), max knot residual " +
-                   std::to_string(st.max_residual).substr(0, 6) + ", " + std::to_string(st.rounds) +
-                   " rounds of knot moves");
-    progress->fact("rope_length_unit", st.length_after);
-    progress->fact("max_knot_residual", st.max_residual);
+                   std::to_string(st.max_residual).substr(0, 6) + ", " + how);
   }
   unwritable = unwritable_reason(st, to);
   if (one_tension && unwritable.empty()) {  // a cage's edges were shortened one by one (network/cage_net.h)
@@ -229,9 +229,40 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   if (t.stats.max_penetration > kMaxPenetration)  // the shortening's segment checks missed it
     unwritable = "a rope lies " + std::to_string(t.stats.max_penetration).substr(0, 7) +
                  " (unit frame) inside the object once tightened; not written";
+  return t;
+}
+
+}  // namespace
+
+TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
+                              Progress* progress, std::string& unwritable, bool one_tension) {
+  TightenOptions to;
+  to.rope_radius = rope_clearance_unit(intake, options);
+  to.friction = options.friction;
+  if (one_tension) {  // a cage's knots balance at one tension: settled as they are judged
+    to.tension_ratio = 1;
+    to.one_tension_steps = kCageSettleSteps;
+  }
+  TightenResult t = tighten_once(intake, net, to, progress, unwritable, one_tension);
+  // A net the knot moves do not settle at one tension is tightened again from the start, the
+  // whole net at once (decision 057), and that is kept if it can be written and holds.
+  if (!unwritable.empty() || !t.stats.holds_at_one_tension) {
+    TightenOptions whole = to;
+    whole.joint_steps = kJointSteps;
+    std::string why;
+    TightenResult j = tighten_once(intake, net, whole, progress, why, one_tension);
+    if (why.empty() && j.stats.holds_at_one_tension) {
+      t = std::move(j);
+      unwritable.clear();
+    }
+  }
   if (progress) {
-    progress->fact("max_penetration_unit", t.stats.max_penetration);
-    if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+    progress->fact("rope_length_unit", t.stats.length_after);
+    progress->fact("max_knot_residual", t.stats.max_residual);
+    if (unwritable.empty()) {
+      progress->fact("max_penetration_unit", t.stats.max_penetration);
+      if (t.stats.tightness_edges > 0) progress->fact("tightness", t.stats.tightness_max);
+    }
   }
   return t;
 }

@@ -8,6 +8,7 @@
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/core/shortest_rope.h"
+#include "ropenet/tighten/joint_settle.h"
 
 namespace ropenet {
 namespace {
@@ -284,6 +285,12 @@ class KnotRelaxer {
     length_limit_ = limit;
     total_length_ = net_.total_length();
   }
+
+  // The layout at k is kept, or was not kept when it was recorded (not guarded).
+  bool guarded_layout_kept(int k) const { return guarded_.empty() || !guarded_[k] || layout_kept(k); }
+
+  // The net's length taken again after steps made elsewhere.
+  void resync_length() { total_length_ = net_.total_length(); }
 
   // The knot's ropes still leave it in the net's counter-clockwise order; knots that touch
   // (an edge between them no longer than kTouchBand × min_edge) are judged as one bunch.
@@ -652,6 +659,31 @@ std::vector<int> knots_of_bent_edges(const SurfaceDistance& dist, const KnotRela
   return knots;
 }
 
+// The whole net moved at once towards its shortest (joint_settle.h), until every knot holds at
+// one tension (the verdict's rule, well inside its tolerance) or no step shortens it.
+void settle_whole_net(const SurfaceDistance& dist, KnotRelaxer& relax, double spacing, const TightenOptions& opt,
+                      RopeGraph& net, TightenStats& st) {
+  JointSettleOptions jo;
+  jo.clearance = opt.rope_radius;
+  jo.spacing = spacing;
+  jo.min_edge = relax.min_edge();
+  jo.max_iterations = opt.joint_steps;
+  const auto layout_ok = [&relax](int k) { return relax.guarded_layout_kept(k); };
+  const auto holds = [&](int k) {
+    return one_tension_balance(relax.forces(k), kOneTensionFrictionShare * opt.friction).friction_held <=
+           0.5 * opt.residual_tol;
+  };
+  const auto settled = [&] {
+    for (int k = 0; k < net.num_nodes(); ++k)
+      if (!holds(k)) return false;
+    return true;
+  };
+  const JointSettleReport report = settle_net_jointly(dist, net, jo, layout_ok, holds, settled);
+  st.joint_steps = report.kept;
+  st.joint_converged = report.converged;
+  relax.resync_length();
+}
+
 }  // namespace
 
 KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& incident, int knot,
@@ -691,6 +723,7 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   relax.limit_length(st.length_before);
   if (opt.move_knots) st.restored_knots = relax.restore_layouts();
   const int knots = result.graph.num_nodes();
+  if (opt.move_knots && opt.joint_steps > 0) settle_whole_net(dist, relax, spacing, opt, result.graph, st);
   // Rounds until balanced, until no knot can move, or until ten rounds bring the worst
   // residual down by less than 1 % (knots that only shuffle about a stuck one) — each of the
   // last two first under the stricter rule for keeping a move, then under the looser.

@@ -19,6 +19,7 @@
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
 #include "ropenet/report/validate.h"
+#include "ropenet/tighten/tighten.h"
 #include "support/test_support.h"
 
 namespace ropenet {
@@ -517,10 +518,18 @@ TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
 // finds the plan the whole fine grid finds, from well under half the statics.
 TEST(HoistPlan, CoarseToFineFindsTheWholeGridsPlanFromFewerPairs) {
   RunOptions opt;
-  opt.stop_after = Stage::kTighten;
-  opt.repair_budget = 0;  // the longest net, with many anchor pairs (the shortest has 6 knots)
-  const RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
+  opt.stop_after = Stage::kSelect;
+  opt.repair_budget = 0;
+  RunResult r = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
   ASSERT_TRUE(r.net.has_value());
+  // The longest net (the shortest has 6 knots), tied and tightened by knot moves alone: a net
+  // with many anchor pairs. The search is what is compared here, not the tightening (the whole-
+  // net steps let this net slide on the frictionless ball to less than half its length, and
+  // then no pair meets the rigging rules).
+  TightenOptions to;
+  to.rope_radius = rope_clearance_unit(r.intake, opt);
+  to.friction = opt.friction;
+  r.net = tighten_net(r.intake.surface, *r.net, to).graph;
   HoistOptions ho;
   ho.rope_radius = rope_clearance_unit(r.intake, opt);
   ho.meters_per_unit = r.intake.meters_per_unit / r.intake.frame.scale;

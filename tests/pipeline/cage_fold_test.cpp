@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "support/test_support.h"
+
 #include "pipeline/stage_calls.h"
 #include "ropenet/core/frame.h"
 #include "ropenet/intake/shapes.h"
@@ -13,12 +15,9 @@
 namespace ropenet {
 namespace {
 
-constexpr double kClearance = 0.01;
+using testing::unit_sphere;
 
-TriMesh unit_sphere() {
-  const TriMesh sphere = make_shape("sphere");
-  return to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
-}
+constexpr double kClearance = 0.01;
 
 // The circle of the sphere of radius r whose plane is `axis` · p = offset (closed polyline).
 ClosedGeodesicResult circle(const Vec3& axis, double offset, double r, double max_pull) {

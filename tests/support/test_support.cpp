@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 #include "support/test_support.h"
 
+#include "ropenet/core/frame.h"
+#include "ropenet/intake/shapes.h"
+
 #include <sys/wait.h>
 
 #include <atomic>
@@ -15,6 +18,11 @@
 namespace fs = std::filesystem;
 
 namespace ropenet::testing {
+
+TriMesh unit_sphere() {
+  const TriMesh sphere = make_shape("sphere");
+  return to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+}
 
 std::string mesh_path(const std::string& name) { return std::string(ROPENET_MESH_DIR) + "/" + name; }
 

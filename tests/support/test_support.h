@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "ropenet/core/mesh.h"
 #include "ropenet/report/validate.h"
 
 namespace ropenet::testing {
@@ -15,6 +16,8 @@ std::string scratch_dir(const std::string& label);
 /// Writes `bytes` to `path` (binary).
 void write_file(const std::string& path, const std::string& bytes);
 std::string read_file(const std::string& path);
+/// The built-in sphere in the unit frame (radius 0.5 about the origin).
+TriMesh unit_sphere();
 /// Number of newline characters in `s`.
 int count_lines(const std::string& s);
 

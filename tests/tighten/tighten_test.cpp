@@ -226,6 +226,34 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
 }
 
+TEST(Tighten, TheWholeNetStepsAloneCarryANeckLoopToItsWaist) {
+  // As above, with no knot moves: every rope point and knot moved at once (joint_settle.h), a
+  // knot staying where friction holds it (the baskets' poles, on their caps, would slide off
+  // without it: the net's length has a saddle there, not a minimum).
+  const TriMesh mesh = hourglass();
+  const RopeGraph net = hourglass_baskets(0.65, 0.006);
+  TightenOptions opt;
+  opt.friction = 0.3;
+  opt.tension_ratio = 1;
+  opt.max_rounds = 0;
+  opt.joint_steps = 200;
+  const TightenResult t = tighten_net(mesh, net, opt);
+  EXPECT_GT(t.stats.joint_steps, 0);
+  EXPECT_TRUE(t.stats.converged) << t.stats.max_residual << " after " << t.stats.joint_steps << " steps";
+  EXPECT_TRUE(t.stats.holds_at_one_tension) << t.stats.max_one_tension_friction_held;
+  EXPECT_TRUE(t.stats.layout_kept);
+  EXPECT_LE(t.stats.length_after, t.stats.length_before);
+  double neck = 0;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(t.graph.nodes[k].z(), 0.5, 0.02) << "knot " << k;
+    neck += polyline_length(t.graph.edges[3 * k].polyline);
+  }
+  const double waist = 2 * M_PI * (0.2 + opt.rope_radius);
+  EXPECT_GE(neck, waist - 0.01);
+  EXPECT_LE(neck, waist + 0.04);
+  expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
+}
+
 TEST(Tighten, ARopeFarThinnerThanTheMeshStillTightens) {
   // A 0.1 mm rope on the built-in dumbbell is 1/400 of its triangles: drawn at its radius, every
   // dragged rope's chords cut the surface between their points, no knot could move and the net

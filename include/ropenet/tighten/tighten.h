@@ -2,8 +2,10 @@
 // that keeps the centre line at least the rope's radius outside the object — on the (offset)
 // surface where it wraps, straight where it spans a hollow — by projected Newton steps on a
 // block-tridiagonal system (core/shortest_rope) instead of the paper's heat-method paths
-// through a tetrahedral mesh. Knots out of balance then move by Newton-sized steps with
-// back-tracking, their edges shortened again; no step may carry a point or a segment through
+// through a tetrahedral mesh. Optionally (joint_steps) the whole net is then shortened at once,
+// rope points and knots together (joint_settle.h), until friction holds its knots at one
+// tension. Knots out of balance then move by Newton-sized steps with back-tracking, their
+// edges shortened again; no step may carry a point or a segment through
 // the object, let knots pass into each other, or change the order of the ropes at a knot.
 // It stops on force balance, not on a step count.
 //
@@ -46,6 +48,8 @@ struct TightenOptions {
   bool move_knots = true;      ///< false: only the edges between fixed knots are shortened
   /// Levenberg–Marquardt steps that settle the knots at one tension after the rounds (0: none).
   int one_tension_steps = 0;
+  /// Newton steps of the whole net at once (joint_settle.h) before the knot moves (0: none).
+  int joint_steps = 0;
   /// Arc length at which the order of the ropes round a knot is read (the validator's).
   double layout_reach = 0.01;
 };
@@ -56,6 +60,8 @@ struct TightenStats {
   int rounds = 0;             ///< rounds of knot moves
   int knot_moves = 0;         ///< accepted knot moves
   int settle_steps = 0;       ///< kept steps of the settling at one tension
+  int joint_steps = 0;        ///< kept Newton steps of the whole net (joint_settle.h)
+  bool joint_converged = false;  ///< the whole-net steps ended settled or at a minimum
   int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
   int uncrossed_knots = 0;    ///< knots whose ropes came out crossed and were exchanged back
   int restored_knots = 0;      ///< knots whose ropes left their order and were moved till they kept it
