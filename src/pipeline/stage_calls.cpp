@@ -22,7 +22,7 @@ namespace ropenet {
 // shortened (TightenOptions::one_tension_steps): its loops are straight already, so few.
 constexpr int kCageSettleSteps = 30;
 // Newton steps of the whole net at once before the knot moves (TightenOptions::joint_steps),
-// in the second tightening of a net the knot moves alone do not settle at one tension.
+// in the second tightening of a cage the knot moves alone do not settle at one tension.
 constexpr int kJointSteps = 200;
 namespace {
 
@@ -244,9 +244,11 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
     to.one_tension_steps = kCageSettleSteps;
   }
   TightenResult t = tighten_once(intake, net, to, progress, unwritable, one_tension);
-  // A net the knot moves do not settle at one tension is tightened again from the start, the
-  // whole net at once (decision 057), and that is kept if it can be written and holds.
-  if (!unwritable.empty() || !t.stats.holds_at_one_tension) {
+  // A cage the knot moves do not settle at one tension is tightened again from the start, the
+  // whole net at once (decision 057), and that is kept if it can be written and holds. Not a
+  // field net: on the 52 real objects none held once its whole net was shortened, while each
+  // retry costs as much as the first tightening.
+  if (one_tension && (!unwritable.empty() || !t.stats.holds_at_one_tension)) {
     TightenOptions whole = to;
     whole.joint_steps = kJointSteps;
     std::string why;
