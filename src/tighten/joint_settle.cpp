@@ -98,7 +98,7 @@ std::vector<Vec3> newton_step(const FlatNet& net, const std::vector<Vec3>& force
   const int n = static_cast<int>(net.x.size());
   std::vector<double> scale(n, 0);
   std::vector<Eigen::Triplet<double>> t;
-  const auto block = [&t](int i, int j, const Eigen::Matrix3d& m) {
+  const auto add_block = [&t](int i, int j, const Eigen::Matrix3d& m) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
         if (m(r, c) != 0) t.emplace_back(3 * i + r, 3 * j + c, m(r, c));
@@ -109,10 +109,10 @@ std::vector<Vec3> newton_step(const FlatNet& net, const std::vector<Vec3>& force
       const int a = net.chain[e][i - 1], b = net.chain[e][i];
       if (a == b) continue;
       const double w = net.weight[e];
-      block(a, a, w * id);
-      block(b, b, w * id);
-      block(a, b, -w * id);
-      block(b, a, -w * id);
+      add_block(a, a, w * id);
+      add_block(b, b, w * id);
+      add_block(a, b, -w * id);
+      add_block(b, a, -w * id);
       scale[a] = std::max(scale[a], w);
       scale[b] = std::max(scale[b], w);
     }
@@ -129,7 +129,7 @@ std::vector<Vec3> newton_step(const FlatNet& net, const std::vector<Vec3>& force
       m += kContactStiffness * scale[i] * nrm * nrm.transpose();
       f -= f.dot(nrm) * nrm;
     }
-    block(i, i, m);
+    add_block(i, i, m);
     rhs.segment<3>(3 * i) = f;
   }
   Eigen::SparseMatrix<double> h(3 * n, 3 * n);
@@ -164,6 +164,7 @@ class JointSettler {
     const std::vector<Vec3> force = flat_.forces();
     const std::vector<Contact> contact = contacts(force);
     const double energy = flat_.energy(flat_.x);
+    meeting_before_ = meeting_points(flat_.x);  // the same for every trial of this step
     stalled = false;
     for (int solve = 0; solve < 4; ++solve) {
       bool solved = false;
@@ -260,9 +261,9 @@ class JointSettler {
     }
     if (!culprits.empty()) return culprits;
     // Ropes are obstacles to one another: no step may bring two together that were apart.
-    const std::vector<char> before = meeting_points(flat_.x), after = meeting_points(trial);
+    const std::vector<char> after = meeting_points(trial);
     for (size_t i = 0; i < after.size(); ++i)
-      if (after[i] && !before[i]) culprits.push_back(static_cast<int>(i));
+      if (after[i] && !meeting_before_[i]) culprits.push_back(static_cast<int>(i));
     if (!culprits.empty()) return culprits;
     flat_.write(trial, net_);
     for (int k = 0; k < flat_.knots; ++k) {
@@ -330,6 +331,7 @@ class JointSettler {
   const std::function<bool(int)>& knot_holds_;
   FlatNet flat_;
   std::vector<bool> pinned_;
+  std::vector<char> meeting_before_;  ///< meeting_points at the step's start
 };
 
 }  // namespace
