@@ -24,6 +24,22 @@ Vec3 halfedge_direction(const RopeGraph& graph, HalfEdgeRef h, double reach) {
   return len > 0 ? Vec3(d / len) : Vec3::Zero();
 }
 
+double largest_angular_gap(const std::vector<Vec3>& directions, const Vec3& normal) {
+  const Vec3 n = normal.normalized();
+  const Vec3 x = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  const Vec3 y = n.cross(x);
+  std::vector<double> angle;
+  for (const Vec3& d : directions) {
+    const Vec3 t = d - d.dot(n) * n;
+    if (t.norm() > 1e-12) angle.push_back(std::atan2(t.dot(y), t.dot(x)));
+  }
+  if (angle.size() < 2) return 2 * M_PI;
+  std::sort(angle.begin(), angle.end());
+  double widest = angle.front() + 2 * M_PI - angle.back();
+  for (size_t i = 1; i < angle.size(); ++i) widest = std::max(widest, angle[i] - angle[i - 1]);
+  return widest;
+}
+
 Vec3 outward_normal(const TriangleTree& tree, const Vec3& p, double on_surface) {
   const TriangleTree::Closest c = tree.closest_point(p);
   const double dist = std::sqrt(c.squared_distance);

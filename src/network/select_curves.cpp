@@ -12,6 +12,7 @@
 #include "network/detail/curve_network.h"
 #include "network/detail/digons.h"
 #include "network/detail/ending_caps.h"
+#include "network/detail/knot_rules.h"
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/core/errors.h"
 #include "ropenet/core/knot_geometry.h"
@@ -43,6 +44,29 @@ std::vector<End> candidate_ends(const CurveNetwork& net) {
   return ends;
 }
 
+// The knot rules of a curve network (knot_rules.h): never relaxed. The one-sided pairs are
+// found once per network, the crowded rows as solutions break them.
+struct KnotRules {
+  std::vector<CandidateRow> crowded;           // no two knots within two knot sizes
+  OneSidedKnots one_sided;                     // no knot whose ropes all pull one way
+  const TriangleTree* tree = nullptr;          // the surface, for what lies between two knots
+};
+
+// The crowded rows `chosen` breaks that are not yet in `rules`, added; whether any was.
+bool add_crowded_rows(const CurveNetwork& net, const std::vector<char>& chosen, double knot_size,
+                      const TriangleTree& tree, KnotRules& rules) {
+  bool added = false;
+  for (CandidateRow& r : crowded_knot_rows(net, chosen, knot_size, tree)) {
+    const bool known = std::any_of(rules.crowded.begin(), rules.crowded.end(), [&](const CandidateRow& k) {
+      return k.terms == r.terms && k.upper == r.upper;
+    });
+    if (known) continue;
+    rules.crowded.push_back(std::move(r));
+    added = true;
+  }
+  return added;
+}
+
 // The program of eqs. (2)–(9) plus connectivity cuts.
 struct Model {
   milp::Problem problem;
@@ -50,7 +74,8 @@ struct Model {
 };
 
 Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
-                  const std::vector<std::vector<int>>& cuts, const Relax& relax, const SelectOptions& opt) {
+                  const std::vector<std::vector<int>>& cuts, const KnotRules& rules, const Relax& relax,
+                  const SelectOptions& opt) {
   Model m;
   milp::Problem& p = m.problem;
   p.maximize = true;
@@ -136,6 +161,11 @@ Model build_model(const CurveNetwork& net, const std::vector<std::vector<int>>& 
       if (x.angle < opt.min_angle) pairs.insert({x.curve[0], x.curve[1]});
     for (const auto& [a, b] : pairs) p.add_row({{{a, 1}, {b, 1}}, -1e300, 1, "angle"});
   }
+  // The knot rules, beside eq. (8) and never relaxed: knots two knot sizes apart, and none
+  // whose four ropes leave a gap of π − margin (knot_rules.h).
+  for (const CandidateRow& r : rules.crowded) p.add_row({r.terms, -1e300, r.upper, "crowded"});
+  for (const auto& [a, b] : rules.one_sided.pairs) p.add_row({{{a, 1}, {b, 1}}, -1e300, 1, "one-sided"});
+  for (int c : rules.one_sided.curves) p.variables[c].upper = 0;
   // eq. (9): at most one curve of a cluster of similar curves.
   if (relax.clusters)
     for (const auto& group : clusters) {
@@ -242,8 +272,8 @@ class AmbiguousKnotError : public NoNetError {
 class GraphBuilder {
  public:
   GraphBuilder(const TriMesh& mesh, const std::vector<KeyLoop>& loops, const CurveNetwork& net,
-               const std::vector<char>& chosen)
-      : mesh_(mesh), loops_(loops), net_(net), chosen_(chosen), tree_(mesh), edge_(mean_edge_length(mesh)),
+               const std::vector<char>& chosen, const SelectOptions& opt)
+      : mesh_(mesh), loops_(loops), net_(net), chosen_(chosen), opt_(opt), tree_(mesh), edge_(mean_edge_length(mesh)),
         node_knot_(net.nodes.size(), -1), on_loop_(loops.size()) {}
 
   int shared_cap_paths = 0;  ///< filled by build()
@@ -418,14 +448,39 @@ class GraphBuilder {
         throw AmbiguousKnotError("two rope edges leave knot " + std::to_string(n) + " in the same direction:" + kinds,
                                  curves, loops);
       }
+      check_not_one_sided(n, normal, incident[n]);
       graph_.rotation.push_back(*rot);
     }
+  }
+
+  // The knot rule the program could not see (knot_rules.h): at an ending loop's knot the cap's
+  // rope is laid only now. A knot whose ropes leave a gap over π − margin names the curves
+  // through it, for the selection to choose again without them. A cap's own knots, all four
+  // ropes its paths, are placed where their ropes balance (ending_caps.cpp) and not judged.
+  void check_not_one_sided(int n, const Vec3& normal, const std::vector<HalfEdgeRef>& around) {
+    std::vector<Vec3> directions;
+    std::vector<int> curves, loops;
+    for (const HalfEdgeRef& h : around) {
+      directions.push_back(halfedge_direction(graph_, h, opt_.knot_size));
+      if (curve_of_edge_.count(h.edge)) curves.push_back(curve_of_edge_.at(h.edge));
+      if (loop_of_edge_.count(h.edge)) loops.push_back(loop_of_edge_.at(h.edge));
+    }
+    if (curves.empty() && loops.empty()) return;
+    const double gap = largest_angular_gap(directions, normal);
+    if (gap <= M_PI - opt_.knot_gap_margin) return;
+    std::sort(loops.begin(), loops.end());
+    loops.erase(std::unique(loops.begin(), loops.end()), loops.end());
+    throw AmbiguousKnotError("the ropes at knot " + std::to_string(n) + " leave a gap of " +
+                                 std::to_string(static_cast<int>(std::lround(gap * 180 / M_PI))) +
+                                 " degrees (they all pull one way): ",
+                             curves, loops);
   }
 
   const TriMesh& mesh_;
   const std::vector<KeyLoop>& loops_;
   const CurveNetwork& net_;
   const std::vector<char>& chosen_;
+  const SelectOptions& opt_;
   TriangleTree tree_;
   double edge_;
   std::vector<int> node_knot_;
@@ -465,16 +520,19 @@ const std::vector<std::pair<std::string, void (*)(Relax&)>>& relaxation_ladder()
   return ladder;
 }
 
-// Solves the program with the relaxation ladder and connectivity cuts; the chosen curves.
+// Solves the program with the relaxation ladder, connectivity cuts and crowded-knot rows; the
+// chosen curves. Cuts and rows are added as solutions break them, each kind with its budget.
 std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std::vector<int>>& clusters,
-                                  const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
+                                  KnotRules& rules, const SelectOptions& opt, Relax& relax, size_t& next_relaxation,
                                   SelectStats& st, SelectionFailure& failure) {
   const auto& ladder = relaxation_ladder();
   const int nl = static_cast<int>(net.active.size());
   std::vector<std::vector<int>> cuts;
   std::vector<char> chosen(net.candidates.size(), 0);
-  for (int round = 0; round <= opt.max_cut_rounds + static_cast<int>(ladder.size()); ++round) {
-    const Model model = build_model(net, clusters, cuts, relax, opt);
+  int cut_rounds = 0, crowd_rounds = 0;
+  const int rounds = opt.max_cut_rounds + opt.max_crowd_rounds + static_cast<int>(ladder.size());
+  for (int round = 0; round <= rounds; ++round) {
+    const Model model = build_model(net, clusters, cuts, rules, relax, opt);
     st.variables = static_cast<int>(model.problem.variables.size());
     st.rows = static_cast<int>(model.problem.rows.size());
     milp::Solution sol;
@@ -507,12 +565,20 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
       return {};
     }
     for (int c = 0; c < static_cast<int>(net.candidates.size()); ++c) chosen[c] = sol.x[c] > 0.5;
+    const bool crowded = opt.max_crowd_rounds > 0 && add_crowded_rows(net, chosen, opt.knot_size, *rules.tree, rules);
+    if (crowded && ++crowd_rounds > opt.max_crowd_rounds) {
+      failure = {"no net with its knots two knot sizes apart after " + std::to_string(st.rounds) + " solves", {}};
+      return {};
+    }
+    st.crowded_knot_rows = static_cast<int>(rules.crowded.size());
     UnionFind sets = components(net, nl, chosen);
     std::map<int, std::vector<int>> parts;  // root → active loops
     for (int l = 0; l < nl; ++l)
       if (net.active[l]) parts[sets.find(l)].push_back(l);
-    if (parts.size() <= 1) return chosen;
+    if (parts.size() <= 1 && !crowded) return chosen;
+    if (parts.size() > 1 && ++cut_rounds > opt.max_cut_rounds) break;
     for (const auto& [root, members] : parts) {
+      if (parts.size() <= 1) break;
       std::vector<int> cut = joining_candidates(net, sets, root);
       if (cut.empty()) {
         failure = {"key loops " + std::to_string(members.front()) + "… cannot be joined to the rest", members};
@@ -544,6 +610,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
                                " (it crosses another at a knot of an earlier net that did not settle)");
     }
   if (std::count(active.begin(), active.end(), 1) == 0) throw NoNetError("every key loop is left out");
+  const TriangleTree tree(mesh);
   Relax relax;
   relax.k1 = opt.k1;
   size_t next_relaxation = 0;
@@ -575,8 +642,11 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
         opt.cluster ? similar_curve_groups(net, opt.max_clusters, opt.seed) : std::vector<std::vector<int>>{};
     st.cluster_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.clusters = static_cast<int>(clusters.size());
+    KnotRules rules{{}, one_sided_knots(tree, loops, net, opt.knot_size, opt.knot_gap_margin), &tree};
+    st.one_sided_pairs = static_cast<int>(rules.one_sided.pairs.size());
+    st.one_sided_curves = static_cast<int>(rules.one_sided.curves.size());
     SelectionFailure failure;
-    const std::vector<char> chosen = solve_connected(net, clusters, opt, relax, next_relaxation, st, failure);
+    const std::vector<char> chosen = solve_connected(net, clusters, rules, opt, relax, next_relaxation, st, failure);
     if (chosen.empty() && !failure.reason.empty()) {
       const int remaining = static_cast<int>(std::count(active.begin(), active.end(), 1));
       if (failure.drop.empty() || remaining - static_cast<int>(failure.drop.size()) < 1)
@@ -594,7 +664,7 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
         result.selected.push_back(net.candidates[c].trace_index);
         ++st.selected;
       }
-    GraphBuilder builder(mesh, loops, net, chosen);
+    GraphBuilder builder(mesh, loops, net, chosen, opt);
     try {
       result.graph = builder.build();
     } catch (const AmbiguousKnotError& e) {
@@ -629,8 +699,8 @@ SelectResult select_rope_net(const TriMesh& mesh, const std::vector<KeyLoop>& lo
       ShortenOptions so;
       so.clearance = opt.rope_radius;
       so.spacing = mean_edge_length(mesh);
-      st.dropped_loops = drop_loops_falling_together(result.graph, distance, so, 6 * opt.rope_radius);
-      st.contracted_digons = contract_empty_digons(result.graph, distance, so, 6 * opt.rope_radius);
+      st.dropped_loops = drop_loops_falling_together(result.graph, distance, so, opt.knot_size);
+      st.contracted_digons = contract_empty_digons(result.graph, distance, so, opt.knot_size);
     }
     break;
   }

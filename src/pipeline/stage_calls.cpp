@@ -182,6 +182,7 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
                             Progress* progress) {
   SelectOptions so;
   so.rope_radius = rope_clearance_unit(intake, options);
+  so.knot_size = kKnotSizeRadii * so.rope_radius;
   so.k1 = options.k1;
   so.k2 = options.k2;
   so.seed = options.seed;

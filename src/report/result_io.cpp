@@ -302,6 +302,8 @@ json selection_json(const SelectStats& s) {
           {"paired_caps", s.paired_caps},       {"unknotted_crossings", s.unknotted_crossings},
           {"contracted_digons", s.contracted_digons}, {"dropped_loops", s.dropped_loops},
           {"loops_left_out", s.loops_left_out},
+          {"crowded_knot_rows", s.crowded_knot_rows}, {"one_sided_pairs", s.one_sided_pairs},
+          {"one_sided_curves", s.one_sided_curves},
           {"length_before_tightening_unit", s.length_unit}};
 }
 

@@ -3,6 +3,7 @@
 // same input gives the same graph.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -85,6 +86,41 @@ void expect_constraints_hold(const Selected& s, const SelectOptions& opt) {
   if (!relaxed(s.sel.stats, "angle"))
     for (const auto& x : net.crossings)
       if (chosen[x.curve[0]] && chosen[x.curve[1]]) EXPECT_GE(x.angle, opt.min_angle - 1e-12) << "eq. (8)";
+  // The knot rules: the knots the program forms (loop crossings, loop nodes a curve ends at,
+  // crossings of two chosen curves) two knot sizes apart where nothing of the object is between
+  // them; no such knot of the graph whose ropes leave a gap over π − margin.
+  std::vector<Vec3> formed;
+  for (const auto& n : net.nodes)
+    if (n.kind == network_detail::NodeKind::kLoopCrossing) formed.push_back(n.position);
+  for (const auto& [node, sides] : ends) formed.push_back(net.nodes[node].position);
+  for (const auto& x : net.crossings)
+    if (chosen[x.curve[0]] && chosen[x.curve[1]]) formed.push_back(net.nodes[x.node].position);
+  const RopeGraph& g = s.sel.graph;
+  const TriangleTree tree(s.mesh);
+  const auto body = [&](const Vec3& p) { return Vec3(p + 0.5 * opt.knot_size * outward_normal(tree, p, 2e-3)); };
+  for (size_t i = 0; i < formed.size(); ++i)
+    for (size_t j = i + 1; j < formed.size(); ++j)
+      if (!tree.first_intersection(body(formed[i]), body(formed[j])))
+        EXPECT_GE((formed[i] - formed[j]).norm(), 2 * opt.knot_size) << "knots " << i << ", " << j << " crowded";
+  const auto incident = incident_halfedges(g);
+  for (int k = 0; k < g.num_nodes(); ++k) {
+    std::vector<Vec3> directions;
+    bool cap_knot = true;
+    for (const HalfEdgeRef& h : incident[k]) {
+      directions.push_back(halfedge_direction(g, h, opt.knot_size));
+      cap_knot = cap_knot && g.edges[h.edge].kind == EdgeKind::kEnding;
+    }
+    // Knots where the program's nodes are (not a cap's own, nor two merged by the clean-up of
+    // digons whose ropes fall together).
+    const bool formed_here = std::any_of(formed.begin(), formed.end(), [&](const Vec3& p) { return (p - g.nodes[k]).norm() < 1e-9; });
+    if (!cap_knot && formed_here)
+      EXPECT_LE(largest_angular_gap(directions, outward_normal(tree, g.nodes[k], 2e-3)), M_PI - opt.knot_gap_margin)
+          << "knot " << k << " pulls one way" << [&] {
+               std::string kinds;
+               for (const HalfEdgeRef& h : incident[k]) kinds += std::string(" ") + edge_kind_name(g.edges[h.edge].kind);
+               return kinds;
+             }();
+  }
   // (9): at most one chosen curve per cluster of similar curves.
   if (!relaxed(s.sel.stats, "clustering"))
     for (const auto& group : network_detail::similar_curve_groups(net, opt.max_clusters, opt.seed)) {
@@ -94,10 +130,21 @@ void expect_constraints_hold(const Selected& s, const SelectOptions& opt) {
     }
 }
 
+// The table's legs, 5.6 cm across, leave no room for the knots of a 10 mm rope two knot sizes
+// apart (they are left out, and no net is made of the rest); a 5 mm rope's knots fit.
+SelectOptions with_a_5mm_rope() {
+  SelectOptions opt;
+  opt.max_crowd_rounds = 30;
+  opt.rope_radius = 0.0025;
+  opt.knot_size = 6 * opt.rope_radius;
+  return opt;
+}
+
 TEST(Select, EveryConstraintHoldsOnTheSolution) {
   for (const char* shape : {"dumbbell", "table", "mug", "sphere"}) {
     SCOPED_TRACE(shape);
-    const SelectOptions opt;
+    SelectOptions opt = std::string(shape) == "table" ? with_a_5mm_rope() : SelectOptions{};
+    opt.max_crowd_rounds = 30;  // the crowded-knot rows on, as they are off in the pipeline
     expect_constraints_hold(select_on(std::string("shape:") + shape, opt), opt);
   }
 }
@@ -118,6 +165,9 @@ TEST(Select, CutsReconnectADisconnectedChoice) {
   // Sides for the loops (the selection reads them only through the curves' contacts).
   SelectOptions opt;
   opt.minimize_length = true;
+  // The two made-up loops' sides leave a cap rope on the curves' side of its knot, which the
+  // knot rule refuses (knot_rules.h); the cuts are what this test is about.
+  opt.knot_gap_margin = -M_PI;
   const Selected s = select_on("shape:torus", opt, &loops);
   EXPECT_GE(s.sel.stats.rounds, 2) << "the cut loop ran";
   EXPECT_EQ(connected_components(s.sel.graph), 1);
@@ -170,7 +220,7 @@ TEST(Select, NoTwoRopesOfAFaceFallOntoOneAnother) {
 }
 
 TEST(Select, SameInputSameGraph) {
-  const Selected a = select_on("shape:table"), b = select_on("shape:table");
+  const Selected a = select_on("shape:table", with_a_5mm_rope()), b = select_on("shape:table", with_a_5mm_rope());
   ASSERT_EQ(a.sel.graph.num_nodes(), b.sel.graph.num_nodes());
   ASSERT_EQ(a.sel.graph.num_edges(), b.sel.graph.num_edges());
   for (int n = 0; n < a.sel.graph.num_nodes(); ++n) EXPECT_EQ(a.sel.graph.nodes[n], b.sel.graph.nodes[n]);
@@ -180,9 +230,9 @@ TEST(Select, SameInputSameGraph) {
 // A net chosen again with curves left out cannot need fewer relaxations than the net before
 // it: given what that one needed, the same program is solved at once, to the same net.
 TEST(Select, ANetChosenAgainStartsFromTheRelaxationsItNeeded) {
-  const Selected first = select_on("shape:table");
+  const Selected first = select_on("shape:table", with_a_5mm_rope());
   ASSERT_GT(first.sel.relaxations_done, 0);
-  SelectOptions again;
+  SelectOptions again = with_a_5mm_rope();
   again.relaxations_done = first.sel.relaxations_done;
   for (size_t l = 0; l < first.sel.active_loops.size(); ++l)
     if (!first.sel.active_loops[l]) again.dropped_loops.push_back(static_cast<int>(l));
@@ -213,7 +263,8 @@ TEST(Select, TwoKeyLoopsTouchingAtAKnotLeaveOneOut) {
 
 TEST(Select, K1K2SetTheDensityAtEndingLoops) {
   // Dumbbell: both neck loops end (the balls), so eq. (7) fixes how many bar curves join them.
-  SelectOptions four, six;
+  // A 5 mm rope: six knots of a 10 mm one, two knot sizes apart, do not fit round the bar.
+  SelectOptions four = with_a_5mm_rope(), six = with_a_5mm_rope();
   four.k1 = four.k2 = 2;
   six.k1 = six.k2 = 3;
   const Selected a = select_on("shape:dumbbell", four), b = select_on("shape:dumbbell", six);

@@ -19,6 +19,12 @@ Vec3 point_at_arc_length(const Polyline& line, double s);
 /// length `reach` (or the far end if the edge is shorter). Zero if degenerate.
 Vec3 halfedge_direction(const RopeGraph& graph, HalfEdgeRef h, double reach);
 
+/// The widest angle between neighbouring directions around `normal` once projected onto its
+/// plane, in [0, 2π]: above π all of them pull into one half-plane, and no positive tensions
+/// balance them there (issue: a knot must leave no angular gap of π or more). 2π where fewer
+/// than two directions have a tangential part.
+double largest_angular_gap(const std::vector<Vec3>& directions, const Vec3& normal);
+
 /// Outward direction at p: the face normal of the nearest surface point when p is within
 /// `on_surface` of it, else the unit vector from that point to p (p outside) or to it (inside).
 Vec3 outward_normal(const TriangleTree& tree, const Vec3& p, double on_surface);

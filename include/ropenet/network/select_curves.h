@@ -28,6 +28,10 @@ struct SelectOptions {
   long node_limit = 10000;
   double time_limit_s = 600;        ///< per MILP solve, a guard against a hang only
   int max_cut_rounds = 30;          ///< connectivity cuts
+  /// Solves that may add rows keeping knots two knot sizes apart (knot_rules.h); 0: none are
+  /// added. Off in the pipeline: with GLPK each such solve took seconds and the runs that
+  /// needed them many (decision 058).
+  int max_crowd_rounds = 0;
   int port_stride = 5;              ///< seeds per port where curves meet a loop
   /// Prefer the shortest net instead of the longest (eq. 2 negated): the fewest, shortest
   /// curves the constraints allow, so that more knots are crossings of key loops. The repair
@@ -35,6 +39,12 @@ struct SelectOptions {
   /// connectivity cuts at work.
   bool minimize_length = false;
   double rope_radius = 0.005;       ///< unit frame; the digons whose ropes fall together (digons.cpp)
+  /// Unit frame: no two knots formed closer than two of these (the knot's size, 6 rope radii).
+  double knot_size = 0.03;
+  /// No knot formed whose ropes, read over a knot's size, leave an angular gap wider than
+  /// π less this: π/6, the 30° a curve must at least leave its loop at (curve_network.cpp), so a
+  /// curve the network admits never breaks it at a straight loop. Not relaxed.
+  double knot_gap_margin = 0.5235987755982988;
   /// Assistant curves (trace indices) the program may not choose (the selection adds the
   /// curves of knots it cannot form, select_curves.cpp).
   std::vector<int> excluded_curves;
@@ -72,6 +82,9 @@ struct SelectStats {
   /// rotation's embedding against the surface's ((χ_surface − χ_net) / 2; 0 when the drawing
   /// is the embedding the rotation describes).
   int unknotted_crossings = 0;
+  int crowded_knot_rows = 0;   ///< rows keeping knots two knot sizes apart, added as solutions broke them
+  int one_sided_pairs = 0;     ///< pairs of curves kept apart: their knot would pull one way
+  int one_sided_curves = 0;    ///< curves kept out: they leave a loop almost along it
 };
 
 struct SelectResult {
