@@ -6,6 +6,8 @@
 #include <map>
 #include <numeric>
 
+#include "ropenet/core/work_meter.h"
+
 namespace ropenet {
 namespace {
 constexpr int kLeafSize = 8;
@@ -164,11 +166,12 @@ double TriangleTree::winding_rec(int n, const Vec3& p) const {
 }
 
 double TriangleTree::winding_number(const Vec3& p) const {
+  count_surface_query();
   if (mesh_.num_faces() == 0) return 0;
   return winding_rec(0, p) / kFourPi;
 }
 
-void TriangleTree::closest_rec(int n, const Vec3& p, Closest& best) const {
+void TriangleTree::closest_rec(int n, const Vec3& p, Closest& best, int& slot) const {
   const Node& node = nodes_[n];
   if (node.left < 0) {
     for (int i = node.first; i < node.first + node.count; ++i) {
@@ -178,6 +181,7 @@ void TriangleTree::closest_rec(int n, const Vec3& p, Closest& best) const {
       const double d2 = (q - p).squaredNorm();
       if (d2 < best.squared_distance || (d2 == best.squared_distance && f < best.face)) {
         best = {f, q, d2};
+        slot = i;
       }
     }
     return;
@@ -186,14 +190,37 @@ void TriangleTree::closest_rec(int n, const Vec3& p, Closest& best) const {
   const double dr = nodes_[node.right].box.squared_distance(p);
   const int first = dl <= dr ? node.left : node.right;
   const int second = dl <= dr ? node.right : node.left;
-  if (std::min(dl, dr) <= best.squared_distance) closest_rec(first, p, best);
-  if (std::max(dl, dr) <= best.squared_distance) closest_rec(second, p, best);
+  if (std::min(dl, dr) <= best.squared_distance) closest_rec(first, p, best, slot);
+  if (std::max(dl, dr) <= best.squared_distance) closest_rec(second, p, best, slot);
 }
 
+namespace {
+// The face this thread found last, and in which tree.
+struct LastFound {
+  const TriangleTree* tree = nullptr;
+  int slot = -1;
+};
+thread_local LastFound last_found;
+}  // namespace
+
 TriangleTree::Closest TriangleTree::closest_point(const Vec3& p) const {
+  count_surface_query();
   Closest best;
   best.squared_distance = INFINITY;
-  if (mesh_.num_faces() > 0) closest_rec(0, p, best);
+  if (mesh_.num_faces() == 0) return best;
+  // The face found last on this thread bounds the search from the start: rope points are asked
+  // for one after another along a rope, so it is near, and far fewer boxes are opened. It only
+  // bounds: every face at or under the bound is still visited, so the answer is the one found
+  // without it (the nearest face; of equally near ones the lowest-numbered).
+  int slot = -1;
+  if (last_found.tree == this && last_found.slot >= 0 && last_found.slot < static_cast<int>(corners_.size())) {
+    slot = last_found.slot;
+    const std::array<Vec3, 3>& t = corners_[slot];
+    const Vec3 q = closest_point_on_triangle(p, t[0], t[1], t[2]);
+    best = {order_[slot], q, (q - p).squaredNorm()};
+  }
+  closest_rec(0, p, best, slot);
+  last_found = {this, slot};
   return best;
 }
 
@@ -213,6 +240,7 @@ void TriangleTree::within_rec(int n, const Vec3& p, double r2, std::vector<int>&
 }
 
 std::vector<int> TriangleTree::faces_within(const Vec3& p, double radius) const {
+  count_surface_query();
   std::vector<int> out;
   if (mesh_.num_faces() > 0) within_rec(0, p, radius * radius, out);
   std::sort(out.begin(), out.end());
@@ -262,6 +290,7 @@ double segment_triangle(const Vec3& p, const Vec3& d, const Vec3& a, const Vec3&
 
 std::optional<TriangleTree::Hit> TriangleTree::first_intersection(const Vec3& a,
                                                                   const Vec3& b) const {
+  count_surface_query();
   if (mesh_.num_faces() == 0) return std::nullopt;
   const Vec3 d = b - a;
   std::optional<Hit> best;
@@ -284,6 +313,33 @@ std::optional<TriangleTree::Hit> TriangleTree::first_intersection(const Vec3& a,
     }
   }
   return best;
+}
+
+bool TriangleTree::segment_meets_surface(const Vec3& a, const Vec3& b) const {
+  count_surface_query();
+  if (mesh_.num_faces() == 0) return false;
+  const Vec3 d = b - a;
+  // Depth-first with a stack on the frame: the tree is balanced, so its depth is about
+  // log2(faces / leaf size), far under the room here.
+  constexpr int kRoom = 128;
+  int stack[kRoom];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (!segment_hits_box(a, d, node.box)) continue;
+    if (node.left >= 0) {
+      if (top + 2 > kRoom) return first_intersection(a, b).has_value();  // never on a balanced tree
+      stack[top++] = node.left;
+      stack[top++] = node.right;
+      continue;
+    }
+    for (int i = node.first; i < node.first + node.count; ++i) {
+      const std::array<Vec3, 3>& c = corners_[i];
+      if (segment_triangle(a, d, c[0], c[1], c[2]) >= 0) return true;
+    }
+  }
+  return false;
 }
 
 namespace {

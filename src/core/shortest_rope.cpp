@@ -55,9 +55,9 @@ Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearanc
 }
 
 bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b) {
-  const double length = (b - a).norm();
-  if (distance.query(a).signed_distance + distance.query(b).signed_distance > length) return false;
-  return distance.tree().first_intersection(a, b).has_value();
+  // The segment's own boxes only: cheaper than the two nearest-point queries that would show
+  // its ends too far from the surface for it to reach (a point in the air opens many boxes).
+  return distance.tree().segment_meets_surface(a, b);
 }
 
 namespace {
@@ -208,16 +208,24 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
   std::vector<Eigen::Matrix3d> diag(m);
   std::vector<Vec3> rhs(m);
   std::vector<Contact> contact(m);
+  // Each point's signed distance is at least this: its last query's less how far it has moved
+  // since (the distance is 1-Lipschitz, and a point that stays farther out than it moves cannot
+  // have crossed the surface). A point in the air this far out needs no query to be known out
+  // of contact and clear, and queries there are the dear ones (many boxes are near enough).
+  std::vector<double> clear_at_least(m, -INFINITY), trial_clear(m);
   for (report.iterations = 0; report.iterations < opt.max_iterations; ++report.iterations) {
     for (int i = 0; i < m; ++i) {
       const Vec3& p = line[i + 1];
       const Vec3 laplacian = line[i] + line[i + 2] - 2 * p;
+      diag[i] = 2 * Eigen::Matrix3d::Identity();
+      rhs[i] = laplacian;
+      contact[i].active = false;
+      if (clear_at_least[i] > opt.clearance + band) continue;
       const SurfaceDistance::Query q = distance.query(p);
+      clear_at_least[i] = q.signed_distance;
       contact[i].normal = offset_normal(q, p);
       // In contact when on the offset surface and pulled into it (the surface can only push).
       contact[i].active = q.signed_distance <= opt.clearance + band && laplacian.dot(contact[i].normal) < 0;
-      diag[i] = 2 * Eigen::Matrix3d::Identity();
-      rhs[i] = laplacian;
       if (contact[i].active) {
         const Vec3& n = contact[i].normal;
         diag[i] += kContactStiffness * n * n.transpose();
@@ -249,7 +257,16 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt, scale *= 0.5) {
       for (int i = 0; i < m; ++i) {
         const Vec3 p = line[i + 1] + scale * step[i];
-        trial[i + 1] = contact[i].active ? onto_offset(distance, p, opt.clearance) : distance.push_out(p, opt.clearance);
+        const double out = clear_at_least[i] - scale * step[i].norm();
+        trial_clear[i] = -INFINITY;  // pushed or projected: queried again
+        if (contact[i].active) {
+          trial[i + 1] = onto_offset(distance, p, opt.clearance);
+        } else if (out >= opt.clearance * (1 - 1e-9)) {  // push_out would leave it where it is
+          trial[i + 1] = p;
+          trial_clear[i] = out;
+        } else {
+          trial[i + 1] = distance.push_out(p, opt.clearance);
+        }
       }
       if (dirichlet_energy(trial) > energy * (1 + 1e-12)) {
         energy_stalled = true;
@@ -272,6 +289,7 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
     double moved = 0;
     for (int i = 1; i <= m; ++i) moved = std::max(moved, (trial[i] - line[i]).norm());
     line.swap(trial);
+    clear_at_least = trial_clear;
     if (moved < opt.move_tol) {
       report.converged = true;
       break;

@@ -7,6 +7,7 @@
 #include "pipeline/stage_calls.h"
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
+#include "ropenet/core/work_meter.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/network/tie_in_loop.h"
 
@@ -134,12 +135,16 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
     notes.clear();
     quiet.note("repair: " + p->reason + ": " + p->text);
     const auto try_start = Clock::now();
+    const long long work_before = surface_queries_made();
     NetState tried = proposed(net, *p, intake, options, &quiet);
     const long node_limit =
         p->kind == Proposal::Kind::kRemakeAround || p->kind == Proposal::Kind::kCage ? options.reinforcement_node_limit : options.selection_node_limit;
     if (tried.failure.empty()) make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr);
-    if (repair.judge(net, tried, *p, seconds_since(try_start))) net = std::move(tried);
-    quiet.note("repair: " + repair.attempts().back().outcome);
+    if (repair.judge(net, tried, *p, seconds_since(try_start), surface_queries_made() - work_before))
+      net = std::move(tried);
+    const Attempt& done = repair.attempts().back();
+    quiet.note("repair: " + done.outcome + " (" + std::to_string(done.seconds).substr(0, 5) + " s, " +
+               std::to_string(done.work) + " surface queries)");
   }
   for (const std::string& n : notes) quiet.note(n);
   if (repair.attempts().empty()) return {};

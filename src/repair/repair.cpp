@@ -72,8 +72,21 @@ bool plans_better(const HoistResult& next, const HoistResult& before) {
 
 NetRepair::NetRepair(const NetRepairScene& scene, const NetRepairOptions& options) : scene_(scene), options_(options) {}
 
+long long NetRepair::work_spent() const {
+  long long spent = 0;
+  for (const Attempt& a : attempts_) spent += a.work;
+  return spent;
+}
+
 std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
   if (tries_left() <= 0) return std::nullopt;
+  if (options_.work_budget > 0 && work_spent() >= options_.work_budget) {
+    if (!work_budget_ended_ && notes)
+      notes->push_back("repair: the work budget ended (" + std::to_string(work_spent()) + " surface queries in " +
+                       std::to_string(attempts_.size()) + " tries): the best net so far stands");
+    work_budget_ended_ = true;
+    return std::nullopt;
+  }
   // Where there is no net to write, first, once: a net of straight strands, which needs nothing
   // of the nets that failed but the object.
   const bool written = current.tightened && current.unwritable.empty() && current.failure.empty();
@@ -285,7 +298,8 @@ void NetRepair::propose_sections(const NetState& current) {
   queue_.push_back(std::move(p));
 }
 
-bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds) {
+bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds,
+                      long long work) {
   bool keep = false;
   if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
     keep = holds_at_one_tension(tried);
@@ -300,6 +314,7 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   a.proposal = proposal.text;
   a.outcome = std::string(keep ? "kept: " : "not kept: ") + net_outcome(tried);
   a.seconds = seconds;
+  a.work = work;
   attempts_.push_back(std::move(a));
   if (!keep && proposal.kind == Proposal::Kind::kCage) propose_cage_without_a_loop(tried, proposal);
   if (keep) {

@@ -284,7 +284,7 @@ json attempts_json(const std::vector<Attempt>& attempts) {
   json a = json::array();
   for (const Attempt& t : attempts)
     a.push_back({{"stage", t.stage}, {"reason", t.reason}, {"proposal", t.proposal}, {"outcome", t.outcome},
-                 {"seconds", t.seconds}});
+                 {"seconds", t.seconds}, {"work", t.work}});
   return a;
 }
 

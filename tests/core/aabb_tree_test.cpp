@@ -69,5 +69,48 @@ TEST(TriangleTree, SegmentIntersection) {
   EXPECT_FALSE(tree.first_intersection(c, c + Vec3(0.3, 0, 0)).has_value());  // stays inside
 }
 
+// Any-hit and first-hit agree on every segment, short and long, near the surface and across it.
+TEST(TriangleTree, SegmentMeetsSurfaceExactlyWhereThereIsAFirstIntersection) {
+  for (const char* name : {"torus", "cube", "mug"}) {
+    const TriMesh mesh = make_shape(name);
+    const TriangleTree tree(mesh);
+    Rng rng(11);
+    const Box3 box = bounding_box(mesh);
+    int hits = 0;
+    for (int i = 0; i < 2000; ++i) {
+      Vec3 a, d;
+      for (int k = 0; k < 3; ++k) a[k] = rng.uniform(box.min[k] - 0.1, box.max[k] + 0.1);
+      for (int k = 0; k < 3; ++k) d[k] = rng.uniform(-1, 1);
+      const Vec3 b = a + d * (i % 2 ? 0.05 : 1.0);
+      const bool first = tree.first_intersection(a, b).has_value();
+      EXPECT_EQ(tree.segment_meets_surface(a, b), first) << name << " " << i;
+      hits += first;
+    }
+    EXPECT_GT(hits, 100) << name;  // both answers were asked for
+  }
+}
+
+// The nearest point does not depend on what was asked before (the last face found only bounds
+// the search): the same points asked in two orders, and after points far away, give the same
+// face and point.
+TEST(TriangleTree, ClosestPointDoesNotDependOnTheQueriesBefore) {
+  const TriMesh mesh = make_shape("dumbbell");
+  const TriangleTree tree(mesh);
+  Rng rng(3);
+  const Box3 box = bounding_box(mesh);
+  std::vector<Vec3> points(500);
+  for (Vec3& p : points)
+    for (int k = 0; k < 3; ++k) p[k] = rng.uniform(box.min[k] - 0.2, box.max[k] + 0.2);
+  std::vector<TriangleTree::Closest> forward;
+  for (const Vec3& p : points) forward.push_back(tree.closest_point(p));
+  for (int i = static_cast<int>(points.size()) - 1; i >= 0; --i) {
+    tree.closest_point(box.max + Vec3(3, 3, 3));  // a face far from the next point
+    const TriangleTree::Closest c = tree.closest_point(points[i]);
+    EXPECT_EQ(c.face, forward[i].face);
+    EXPECT_EQ(c.point, forward[i].point);
+    EXPECT_EQ(c.squared_distance, forward[i].squared_distance);
+  }
+}
+
 }  // namespace
 }  // namespace ropenet

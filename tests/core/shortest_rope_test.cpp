@@ -33,6 +33,30 @@ TEST(ShortestRope, WrapsASphereAsAGreatCircleArcAtItsClearance) {
   for (const Vec3& p : line) EXPECT_GE(distance.query(p).signed_distance, opt.clearance - 1e-6);
 }
 
+// A rope whose ends and start lie far out in the air is pulled onto the sphere over its top:
+// two tangents from the ends and the great-circle arc between them, at the clearance — points
+// that start far out reach the surface without passing into it.
+TEST(ShortestRope, FromFarInTheAirOntoTheSphereByTangentsAndAnArc) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  const double far = 1.5, rho = 0.51;
+  Polyline line;
+  for (int i = 0; i <= 40; ++i) {
+    const double t = M_PI * i / 40;
+    line.push_back(far * Vec3(std::cos(t), 0, std::sin(t)));
+  }
+  ShortenOptions opt;
+  opt.clearance = 0.01;
+  opt.spacing = 0.02;
+  opt.max_iterations = 2000;
+  const ShortenReport report = shorten_between_fixed_ends(distance, line, opt);
+  EXPECT_FALSE(report.blocked);
+  const double tangent = std::sqrt(far * far - rho * rho), arc = rho * (M_PI - 2 * std::acos(rho / far));
+  EXPECT_NEAR(polyline_length(line), 2 * tangent + arc, 0.01);
+  for (const Vec3& p : line) EXPECT_GE(distance.query(p).signed_distance, opt.clearance * 0.5);
+}
+
 TEST(ShortestRope, StraightWhereNothingIsInTheWay) {
   const TriMesh sphere = make_shape("sphere");
   const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));

@@ -41,6 +41,9 @@ class TriangleTree {
   };
   /// First intersection of segment [a, b] with the surface, if any.
   std::optional<Hit> first_intersection(const Vec3& a, const Vec3& b) const;
+  /// Whether segment [a, b] meets the surface anywhere (first_intersection's test, stopped at
+  /// the first triangle met).
+  bool segment_meets_surface(const Vec3& a, const Vec3& b) const;
 
   const TriMesh& mesh() const { return mesh_; }
   const Box3& box() const { return nodes_.front().box; }
@@ -56,7 +59,7 @@ class TriangleTree {
   int build(int first, int count, const std::vector<Vec3>& centroids);
   void build_caps(int node);
   double winding_rec(int node, const Vec3& p) const;
-  void closest_rec(int node, const Vec3& p, Closest& best) const;
+  void closest_rec(int node, const Vec3& p, Closest& best, int& slot) const;
   void within_rec(int node, const Vec3& p, double r2, std::vector<int>& out) const;
 
   TriMesh mesh_;

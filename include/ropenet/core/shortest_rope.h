@@ -31,8 +31,7 @@ Vec3 offset_normal(const SurfaceDistance::Query& q, const Vec3& p);
 /// p put on the offset surface at `clearance`, along the normal of its nearest surface point.
 Vec3 onto_offset(const SurfaceDistance& distance, const Vec3& p, double clearance);
 
-/// Whether segment [a, b] meets the object (exact ray query, skipped when the ends' clearances
-/// add up to more than the segment's length: the distance is 1-Lipschitz).
+/// Whether segment [a, b] meets the object (exact segment query, stopped at the first triangle).
 bool segment_crosses_object(const SurfaceDistance& distance, const Vec3& a, const Vec3& b);
 
 /// Whether segment [a, b] passes through the object: it cuts it and cannot be bent round on one

@@ -30,6 +30,7 @@ struct Attempt {
   std::string proposal;  ///< what it changed
   std::string outcome;   ///< "kept: …" or "not kept: …", and why
   double seconds = 0;    ///< wall time of the stages it ran
+  long long work = 0;    ///< surface queries it made (core/work_meter.h): its cost, the same on every machine
 };
 
 /// A net through the net-making stages (selection, tightening, hoist planning): what it is made
@@ -90,6 +91,11 @@ struct NetRepairOptions {
   /// Tries in all, of every kind (--repair-budget). Each runs at least selection or tightening
   /// again; the count bounds the run's work independently of the machine. 0: no repair.
   int budget = 20;
+  /// Surface queries (core/work_meter.h) of all tries together: once they have made this many,
+  /// no try is begun, and the best net so far stands. It bounds a run whose tries are each
+  /// long (a cage's loops settled and tightened again and again), the same on every machine.
+  /// 0: no bound but `budget`.
+  long long work_budget = 0;
   /// The steepest sling the rigging rules allow (CandidateOptions::max_sling_angle): a two-leg
   /// bridle's slings share the weight, W = T₁ sin θ₁ + T₂ sin θ₂, so one pulls at least
   /// W / (2 sin of this). Where that is over the rope's working load limit, no loop in the net
@@ -129,11 +135,17 @@ class NetRepair {
   /// The next try on `current`, or none.
   std::optional<Proposal> next(const NetState& current, std::vector<std::string>* notes = nullptr);
   /// Whether `tried` (made from `current` by `proposal`) replaces it; records the attempt.
-  bool judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds);
+  /// `work`: the surface queries the try made (core/work_meter.h).
+  bool judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds,
+             long long work = 0);
 
   const std::vector<Attempt>& attempts() const { return attempts_; }
   /// Budget left (tries).
   int tries_left() const { return options_.budget - static_cast<int>(attempts_.size()); }
+  /// Surface queries the tries have made so far.
+  long long work_spent() const;
+  /// Whether the tries stopped because `work_budget` was spent.
+  bool work_budget_ended() const { return work_budget_ended_; }
 
  private:
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
@@ -148,6 +160,7 @@ class NetRepair {
   std::vector<Attempt> attempts_;
   std::deque<Proposal> queue_;          ///< the tries left for the current net's trouble
   bool exhausted_ = false;              ///< nothing more to try on the current net
+  bool work_budget_ended_ = false;
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
   bool sections_tried_ = false;         ///< the net was made around the fallback loops once
   bool shortest_tried_ = false;         ///< the shortest net was tried once
