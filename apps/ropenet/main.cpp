@@ -105,6 +105,9 @@ void add_run_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("--target-faces", a.options.target_faces, "remeshing target, faces")->capture_default_str();
   cmd->add_option("--repair-budget", a.options.repair_budget,
                   "repair tries in all: nets chosen again, reinforcement loops (0 = none)")->capture_default_str();
+  cmd->add_option("--repair-work", a.options.repair_work_budget,
+                  "surface queries the repair tries may make in all (0 = bounded by --repair-budget alone)")
+      ->capture_default_str();
   cmd->add_option("--max-input-faces", a.options.max_input_faces, "larger inputs are refused")->capture_default_str();
   cmd->add_option("--sdf-clusters", a.options.sdf_clusters, "SDF levels k of the segmentation (paper 4.1)")->capture_default_str();
   cmd->add_option("--sdf-smoothing", a.options.sdf_smoothing, "graph-cut smoothing of the segmentation")->capture_default_str();

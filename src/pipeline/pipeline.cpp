@@ -34,8 +34,9 @@ bool runs(Stage stage, const RunOptions& options) { return static_cast<int>(stag
 // The net-making stages from `from` on (cross field, curves, selection, tightening, hoist),
 // up to stop-after, into `net`. A stage that cannot make its part (NoNetError) or a tightened
 // net that may not be written ends it. `stages` (null in repair tries) is told of each stage.
+// `tighten_work`: surface queries the tightening may make (0: no bound but its step counts).
 void make_net(NetState& net, Stage from, long node_limit, const IntakeResult& intake, const RunOptions& options,
-              Progress* progress, Progress* stages) {
+              Progress* progress, Progress* stages, long long tighten_work = 0) {
   const auto stage = [&](Stage s, auto&& body) {
     if (static_cast<int>(s) < static_cast<int>(from) || !runs(s, options)) return;
     net.stage_seconds.emplace_back(s, timed(s, stages, body));
@@ -48,7 +49,8 @@ void make_net(NetState& net, Stage from, long node_limit, const IntakeResult& in
                                : call_selection(intake, net, node_limit, options, progress);
     });
     stage(Stage::kTighten, [&] {
-      net.tightened = call_tightening(intake, net.selection->graph, options, progress, net.unwritable, net.cage);
+      net.tightened =
+          call_tightening(intake, net.selection->graph, options, progress, net.unwritable, net.cage, tighten_work);
     });
     if (!net.unwritable.empty()) return;
     stage(Stage::kHoist, [&] { net.hoist = call_hoist(intake, net.tightened->graph, options, progress); });
@@ -123,7 +125,7 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
 // The repair loop (docs/method/repair.md): while the repair proposes a try, the net is made
 // again from the try's first stage, and the repair judges whether it replaces the current one.
 std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const RunOptions& options, Progress* progress,
-                              double& repair_seconds) {
+                              double& repair_seconds, bool& work_ended) {
   NetRepairScene scene{&intake.surface, intake.center_of_gravity, intake.up};
   NetRepair repair(scene, repair_options(intake, options));
   NotesOnly quiet(progress);
@@ -139,7 +141,11 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
     NetState tried = proposed(net, *p, intake, options, &quiet);
     const long node_limit =
         p->kind == Proposal::Kind::kRemakeAround || p->kind == Proposal::Kind::kCage ? options.reinforcement_node_limit : options.selection_node_limit;
-    if (tried.failure.empty()) make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr);
+    // A try may spend what is left of the work budget (at least one query: 0 means no bound).
+    const long long work_left =
+        options.repair_work_budget > 0 ? std::max(1LL, options.repair_work_budget - repair.work_spent()) : 0;
+    if (tried.failure.empty())
+      make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr, work_left);
     if (repair.judge(net, tried, *p, seconds_since(try_start), surface_queries_made() - work_before))
       net = std::move(tried);
     const Attempt& done = repair.attempts().back();
@@ -147,6 +153,7 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
                std::to_string(done.work) + " surface queries)");
   }
   for (const std::string& n : notes) quiet.note(n);
+  work_ended = repair.work_budget_ended();
   if (repair.attempts().empty()) return {};
   const double seconds = seconds_since(start);
   tell_net_facts(net, progress);
@@ -226,7 +233,13 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path, cons
   first(Stage::kLoops, [&] { net.loops = call_key_loops(result.intake, options, progress); });
   make_net(net, Stage::kField, options.selection_node_limit, result.intake, options, progress, progress);
   double repair_seconds = 0;
-  result.attempts = repaired(net, result.intake, options, progress, repair_seconds);
+  bool work_ended = false;
+  result.attempts = repaired(net, result.intake, options, progress, repair_seconds, work_ended);
+  if (work_ended) {  // the reason there is no net says the search was cut short
+    const std::string ended = " (the repair's work budget ended after " + std::to_string(result.attempts.size()) + " tries)";
+    if (!net.failure.empty()) net.failure += ended;
+    else if (!net.unwritable.empty()) net.unwritable += ended;
+  }
   keep_net(net, options, result);
   if (!result.attempts.empty()) result.timings.push_back({"repair", repair_seconds});
 

@@ -9,6 +9,7 @@
 
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
+#include "ropenet/core/work_meter.h"
 #include "ropenet/hoist/candidates.h"
 #include "ropenet/hoist/materials.h"
 #include "ropenet/hoist/plan.h"
@@ -123,6 +124,7 @@ void check_run_options(const RunOptions& options, const RawMesh& input, const st
   if (!(options.sdf_smoothing >= 0 && options.sdf_smoothing <= 10))
     throw UsageError("--sdf-smoothing must be between 0 and 10");
   if (options.repair_budget < 0) throw UsageError("--repair-budget must not be negative");
+  if (options.repair_work_budget < 0) throw UsageError("--repair-work must not be negative");
   if (options.max_input_faces < 1) throw UsageError("--max-input-faces must be positive");
   if (static_cast<long>(input.polygons.size()) > options.max_input_faces)
     throw InputError(input.source.empty() ? input_path : input.source, 0,
@@ -236,8 +238,10 @@ TightenResult tighten_once(const IntakeResult& intake, const RopeGraph& net, con
 }  // namespace
 
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
-                              Progress* progress, std::string& unwritable, bool one_tension) {
+                              Progress* progress, std::string& unwritable, bool one_tension, long long max_work) {
+  const long long work_start = surface_queries_made();
   TightenOptions to;
+  to.max_work = max_work;
   to.rope_radius = rope_clearance_unit(intake, options);
   to.friction = options.friction;
   if (one_tension) {  // a cage's knots balance at one tension: settled as they are judged
@@ -249,9 +253,11 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   // whole net at once (decision 057), and that is kept if it can be written and holds. Not a
   // field net: on the 52 real objects none held once its whole net was shortened, while each
   // retry costs as much as the first tightening.
-  if (one_tension && (!unwritable.empty() || !t.stats.holds_at_one_tension)) {
+  const long long left = max_work - (surface_queries_made() - work_start);
+  if (one_tension && (!unwritable.empty() || !t.stats.holds_at_one_tension) && (max_work == 0 || left > 0)) {
     TightenOptions whole = to;
     whole.joint_steps = kJointSteps;
+    whole.max_work = max_work == 0 ? 0 : left;
     std::string why;
     TightenResult j = tighten_once(intake, net, whole, progress, why, one_tension);
     if (why.empty() && j.stats.holds_at_one_tension) {
@@ -382,6 +388,7 @@ TieInOptions tie_in_options(const IntakeResult& intake, const RunOptions& option
 NetRepairOptions repair_options(const IntakeResult& intake, const RunOptions& options) {
   NetRepairOptions ro;
   ro.budget = options.repair_budget;
+  ro.work_budget = options.repair_work_budget;
   ro.max_sling_angle = hoist_options(intake, options).candidates.max_sling_angle;
   return ro;
 }

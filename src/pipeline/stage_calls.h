@@ -27,9 +27,11 @@ TraceResult call_assistant_curves(const IntakeResult& intake, const std::vector<
 SelectResult call_selection(const IntakeResult& intake, const NetState& net, long node_limit, const RunOptions& options,
                             Progress* progress);
 /// Tightening (paper §5.1), measured (tightness eq. 14, penetration) where the net may be
-/// written; `unwritable` says why it may not (empty if it may).
+/// written; `unwritable` says why it may not (empty if it may). `max_work`: surface queries it
+/// may make, both tightenings of a cage together (0: no bound but the step counts).
 TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options,
-                              Progress* progress, std::string& unwritable, bool one_tension = false);
+                              Progress* progress, std::string& unwritable, bool one_tension = false,
+                              long long max_work = 0);
 /// The loop of `cage` to leave out where, its ropes shortened between the knots (not moved) at
 /// `clearance`, a strand folds (decision 056): a knot's ropes leave the cage's order (the more
 /// bent strand there is blamed), or a loop's two arcs between the same two knots are drawn onto

@@ -79,14 +79,7 @@ long long NetRepair::work_spent() const {
 }
 
 std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
-  if (tries_left() <= 0) return std::nullopt;
-  if (options_.work_budget > 0 && work_spent() >= options_.work_budget) {
-    if (!work_budget_ended_ && notes)
-      notes->push_back("repair: the work budget ended (" + std::to_string(work_spent()) + " surface queries in " +
-                       std::to_string(attempts_.size()) + " tries): the best net so far stands");
-    work_budget_ended_ = true;
-    return std::nullopt;
-  }
+  if (tries_left() <= 0 || work_budget_ended_) return std::nullopt;
   // Where there is no net to write, first, once: a net of straight strands, which needs nothing
   // of the nets that failed but the object.
   const bool written = current.tightened && current.unwritable.empty() && current.failure.empty();
@@ -117,6 +110,13 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
     }
   }
   if (queue_.empty()) return std::nullopt;
+  if (options_.work_budget > 0 && work_spent() >= options_.work_budget) {  // a try is due, but no work is left
+    if (notes)
+      notes->push_back("repair: the work budget ended (" + std::to_string(work_spent()) + " surface queries in " +
+                       std::to_string(attempts_.size()) + " tries): the best net so far stands");
+    work_budget_ended_ = true;
+    return std::nullopt;
+  }
   Proposal p = std::move(queue_.front());
   queue_.pop_front();
   return p;

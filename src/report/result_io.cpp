@@ -77,6 +77,8 @@ json options_json(const RunOptions& o) {
           {"lift_height_unit", o.lift_height},
           {"friction", o.friction},
           {"target_faces", o.target_faces},
+          {"repair_budget", o.repair_budget},
+          {"repair_work_budget", o.repair_work_budget},
           {"sdf_clusters", o.sdf_clusters},
           {"sdf_smoothing", o.sdf_smoothing},
           {"envelope", optional_number(o.envelope)},

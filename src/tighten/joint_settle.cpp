@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "ropenet/core/shortest_rope.h"
+#include "ropenet/core/work_meter.h"
 
 namespace ropenet {
 namespace {
@@ -343,9 +344,14 @@ JointSettleReport settle_net_jointly(const SurfaceDistance& distance, RopeGraph&
   JointSettler settler(distance, net, opt, layout_ok, knot_holds);
   settler.resample();
   int since_resample = 0;
+  const long long work_start = surface_queries_made();
   for (; report.iterations < opt.max_iterations; ++report.iterations) {
     if (settled()) {
       report.converged = true;
+      break;
+    }
+    if (opt.max_work > 0 && surface_queries_made() - work_start >= opt.max_work) {
+      report.work_ended = true;
       break;
     }
     if (since_resample == kResampleEvery) {

@@ -8,6 +8,7 @@
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/core/shortest_rope.h"
+#include "ropenet/core/work_meter.h"
 #include "ropenet/tighten/joint_settle.h"
 
 namespace ropenet {
@@ -668,6 +669,7 @@ void settle_whole_net(const SurfaceDistance& dist, KnotRelaxer& relax, double sp
   jo.spacing = spacing;
   jo.min_edge = relax.min_edge();
   jo.max_iterations = opt.joint_steps;
+  jo.max_work = opt.max_work;
   const auto layout_ok = [&relax](int k) { return relax.guarded_layout_kept(k); };
   const auto holds = [&](int k) {
     return one_tension_balance(relax.forces(k), kOneTensionFrictionShare * opt.friction).friction_held <=
@@ -681,6 +683,7 @@ void settle_whole_net(const SurfaceDistance& dist, KnotRelaxer& relax, double sp
   const JointSettleReport report = settle_net_jointly(dist, net, jo, layout_ok, holds, settled);
   st.joint_steps = report.kept;
   st.joint_converged = report.converged;
+  st.work_ended = report.work_ended;
   relax.resync_length();
 }
 
@@ -709,6 +712,8 @@ KnotForces knot_forces(const RopeGraph& graph, const std::vector<HalfEdgeRef>& i
 }
 
 TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const TightenOptions& opt) {
+  const long long work_start = surface_queries_made();
+  const auto work_spent = [&] { return opt.max_work > 0 && surface_queries_made() - work_start >= opt.max_work; };
   const SurfaceDistance dist(mesh);
   TightenResult result;
   result.graph = net;
@@ -730,6 +735,10 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
   double best_worst = 1e300;
   int stalled = 0;
   for (st.rounds = 0; opt.move_knots && st.rounds < opt.max_rounds && stalled < 10; ++st.rounds) {
+    if (work_spent()) {
+      st.work_ended = true;
+      break;
+    }
     int moved = 0;
     double worst = 0;
     for (int k = 0; k < knots; ++k) {
@@ -749,7 +758,8 @@ TightenResult tighten_net(const TriMesh& mesh, const RopeGraph& net, const Tight
     }
   }
   // Then the net is settled at one tension, the rule it is judged by.
-  if (opt.move_knots && opt.one_tension_steps > 0)
+  if (opt.move_knots && opt.one_tension_steps > 0 && work_spent()) st.work_ended = true;
+  if (opt.move_knots && opt.one_tension_steps > 0 && !st.work_ended)
     st.settle_steps = relax.settle_at_one_tension(opt.one_tension_steps, 0.5 * opt.residual_tol);
   // Points the last shortenings and uncrossings left bending in mid-air (DESIGN §6: straight
   // or on the surface), straightened before the net is measured.

@@ -94,6 +94,34 @@ TEST(Repair, TheBudgetBoundsEveryTry) {
   }
 }
 
+// The work budget: once the tries have made that many surface queries, no try is begun, however
+// many tries are left; the net stands and the repair says the budget ended.
+TEST(Repair, TheWorkBudgetEndsTheTries) {
+  const TriMesh sphere = make_shape("sphere");
+  for (long long budget : {0LL, 100LL, 150LL}) {
+    NetRepairOptions o = options(20);
+    o.work_budget = budget;
+    NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, o);
+    NetState net = unsettled_net();
+    int tries = 0;
+    while (std::optional<Proposal> p = repair.next(net)) {
+      NetState tried = unsettled_net();
+      tried.tightened->stats.max_residual *= 0.5 + 0.1 * tries;
+      if (repair.judge(net, tried, *p, 0, 100)) net = tried;  // each try makes 100 queries
+      ++tries;
+      ASSERT_LE(tries, 100);
+    }
+    if (budget == 0) {
+      EXPECT_FALSE(repair.work_budget_ended());
+      EXPECT_GE(tries, 3);  // the three cages: the tries ran out by themselves
+    } else {
+      EXPECT_TRUE(repair.work_budget_ended());
+      EXPECT_EQ(tries, (budget + 99) / 100);  // tries begun while work was left
+      EXPECT_EQ(repair.work_spent(), 100LL * tries);
+    }
+  }
+}
+
 // Key loops from which no net can be made (the selection infeasible, say): the net is made
 // again, once, around the fallback cross-sections instead; that try is kept if it gives a net.
 TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {

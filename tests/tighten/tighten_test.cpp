@@ -15,6 +15,7 @@
 #include "ropenet/pipeline.h"
 #include "ropenet/report/result_io.h"
 #include "ropenet/report/validate.h"
+#include "ropenet/core/work_meter.h"
 #include "ropenet/tighten/tighten.h"
 #include "support/test_support.h"
 
@@ -224,6 +225,38 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
   EXPECT_GE(neck, waist - 0.01);
   EXPECT_LE(neck, waist + 0.04);
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
+}
+
+// A work budget (surface queries) ends the knot moves and the whole-net steps where it is
+// spent, the same way every time: the neck loop does not reach the waist on a small budget,
+// the net is judged as it stands (clear of the object, no longer), and a budget that is never
+// reached changes nothing.
+TEST(Tighten, AWorkBudgetEndsTheMovesWhereItIsSpent) {
+  const TriMesh mesh = hourglass();
+  const RopeGraph net = hourglass_baskets(0.65, 0.006);
+  TightenOptions opt;
+  opt.friction = 0;
+  opt.tension_ratio = 1;
+  const TightenResult free = tighten_net(mesh, net, opt);
+  ASSERT_TRUE(free.stats.converged);
+  EXPECT_FALSE(free.stats.work_ended);
+  const long long before = surface_queries_made();
+  tighten_net(mesh, net, opt);  // counted: the work a whole tightening makes
+  const long long used = surface_queries_made() - before;
+  opt.max_work = 10 * used;  // never reached
+  const TightenResult roomy = tighten_net(mesh, net, opt);
+  EXPECT_FALSE(roomy.stats.work_ended);
+  EXPECT_EQ(roomy.graph.nodes, free.graph.nodes);
+  opt.max_work = used / 20;
+  std::array<TightenResult, 2> short_of_work = {tighten_net(mesh, net, opt), tighten_net(mesh, net, opt)};
+  for (const TightenResult& t : short_of_work) {
+    EXPECT_TRUE(t.stats.work_ended);
+    EXPECT_LT(t.stats.rounds, free.stats.rounds);
+    EXPECT_FALSE(t.stats.converged);
+    EXPECT_LE(t.stats.length_after, t.stats.length_before);
+    expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
+  }
+  EXPECT_EQ(short_of_work[0].graph.nodes, short_of_work[1].graph.nodes);  // deterministic
 }
 
 TEST(Tighten, TheWholeNetStepsAloneCarryANeckLoopToItsWaist) {

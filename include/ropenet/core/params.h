@@ -52,6 +52,12 @@ struct RunOptions {
   /// loops through knots that do not settle, and reinforcement loops where no plan is safe.
   /// Each try runs the selection or the tightening and the stages after it again. 0: none.
   int repair_budget = 20;
+  /// Surface queries (core/work_meter.h) the repair's tries may make in all; once spent, no try
+  /// is begun and the best net so far stands (or none is written, with the reason). Counted in
+  /// work, not seconds, so a run ends the same way on every machine. 0: no bound but the tries.
+  /// The default is about 35 s of tries on the development machine (2 cores, ~1.8 million
+  /// queries a second), so a run with its first net made in 20 s ends within the 60 s target.
+  long long repair_work_budget = 60000000;
   int sdf_clusters = 5;                  ///< paper §4.1: k, SDF levels of the segmentation
   double sdf_smoothing = 0.26;           ///< graph-cut smoothing λ of the segmentation
   std::optional<double> envelope;        ///< force the alpha wrap with this alpha (unit frame)

@@ -17,6 +17,7 @@ struct JointSettleOptions {
   /// An edge may not shrink below this (two knots do not pass into each other: the knot size).
   double min_edge = 0;
   int max_iterations = 100;  ///< Newton steps of the whole net (the work budget)
+  long long max_work = 0;    ///< and surface queries (core/work_meter.h); 0: steps alone
   double move_tol = 1e-6;    ///< converged when no point moves more than this
 };
 
@@ -25,6 +26,7 @@ struct JointSettleReport {
   int kept = 0;         ///< steps kept
   int pinned = 0;       ///< points held still for a step because they crossed or disturbed a layout
   bool converged = false;  ///< the last step moved no point more than move_tol, or `settled` held
+  bool work_ended = false; ///< max_work was spent first
 };
 
 /// Moves every rope point and knot of `net` at once by projected Newton steps on the net's

@@ -50,6 +50,10 @@ struct TightenOptions {
   int one_tension_steps = 0;
   /// Newton steps of the whole net at once (joint_settle.h) before the knot moves (0: none).
   int joint_steps = 0;
+  /// Surface queries (core/work_meter.h) this tightening may make; once spent, no more whole-net
+  /// steps, rounds of knot moves or settling begin, and the net is judged as it stands. The
+  /// repair's tries get what is left of its work budget. 0: no bound but the step counts.
+  long long max_work = 0;
   /// Arc length at which the order of the ropes round a knot is read (the validator's).
   double layout_reach = 0.01;
 };
@@ -62,6 +66,7 @@ struct TightenStats {
   int settle_steps = 0;       ///< kept steps of the settling at one tension
   int joint_steps = 0;        ///< kept Newton steps of the whole net (joint_settle.h)
   bool joint_converged = false;  ///< the whole-net steps ended settled or at a minimum
+  bool work_ended = false;       ///< max_work was spent before the net settled
   int rejected_moves = 0;     ///< knot moves refused (no decrease, crossing, or layout change)
   int uncrossed_knots = 0;    ///< knots whose ropes came out crossed and were exchanged back
   int restored_knots = 0;      ///< knots whose ropes left their order and were moved till they kept it
