@@ -105,6 +105,9 @@ void add_run_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("--target-faces", a.options.target_faces, "remeshing target, faces")->capture_default_str();
   cmd->add_option("--repair-budget", a.options.repair_budget,
                   "repair tries in all: nets chosen again, reinforcement loops (0 = none)")->capture_default_str();
+  cmd->add_option("--selection-work", a.options.selection_work_budget,
+                  "one curve selection's solves together, simplex iterations x (variables + rows) (0 = no bound but nodes)")
+      ->capture_default_str();
   cmd->add_option("--repair-work", a.options.repair_work_budget,
                   "surface queries the repair tries may make in all (0 = bounded by --repair-budget alone)")
       ->capture_default_str();

@@ -104,7 +104,25 @@ SegmentApproach segment_approach(const Vec3& p0, const Vec3& p1, const Vec3& q0,
 
 std::vector<Vec3> curve_crossings(const TriMesh& mesh, const MeshAdjacency& adj,
                                   const SurfaceCurve& a, const SurfaceCurve& b, double tol) {
-  const CurveFaceIndex index(mesh, adj, {&b});
+  return curve_crossings(mesh, adj, a, CurveFaceIndex(mesh, adj, {&b}), 0, b, tol);
+}
+
+std::vector<int> curves_sharing_faces(const TriMesh& mesh, const MeshAdjacency& adj, const SurfaceCurve& a,
+                                      const CurveFaceIndex& index) {
+  std::vector<int> out;
+  for (int s = 0; s < a.num_segments(); ++s) {
+    const int other = face_across_segment(mesh, adj, a, s);
+    for (int f : {a.faces[s], other})
+      if (f >= 0)
+        for (const auto& e : index.in_face(f)) out.push_back(e.curve);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<Vec3> curve_crossings(const TriMesh& mesh, const MeshAdjacency& adj, const SurfaceCurve& a,
+                                  const CurveFaceIndex& index, int b_id, const SurfaceCurve& b, double tol) {
   std::vector<Vec3> out;
   for (int s = 0; s < a.num_segments(); ++s) {
     std::vector<int> faces = {a.faces[s]};
@@ -112,6 +130,7 @@ std::vector<Vec3> curve_crossings(const TriMesh& mesh, const MeshAdjacency& adj,
     if (other >= 0) faces.push_back(other);
     for (int f : faces)
       for (const auto& e : index.in_face(f)) {
+        if (e.curve != b_id) continue;
         const auto ap = segment_approach(a.points[s], a.points[s + 1], b.points[e.segment],
                                          b.points[e.segment + 1]);
         if (ap.distance > tol) continue;

@@ -250,10 +250,13 @@ CurveNetwork build_curve_network(const TriMesh& mesh, const std::vector<KeyLoop>
 
   // Loop–loop crossings: knots of degree 4 already.
   std::vector<std::vector<double>> crossing_arcs(nl);
+  std::vector<const SurfaceCurve*> loop_curves;
+  for (const KeyLoop& l : loops) loop_curves.push_back(&l.curve);
+  const CurveFaceIndex loop_index(mesh, adj, loop_curves);  // once: hundreds of loops on a perforated part
   for (int a = 0; a < nl; ++a)
-    for (int b = a + 1; b < nl; ++b) {
-      if (!active[a] || !active[b]) continue;
-      for (const Vec3& p : curve_crossings(mesh, adj, loops[a].curve, loops[b].curve)) {
+    for (int b : curves_sharing_faces(mesh, adj, loops[a].curve, loop_index)) {
+      if (b <= a || !active[a] || !active[b]) continue;
+      for (const Vec3& p : curve_crossings(mesh, adj, loops[a].curve, loop_index, b, loops[b].curve)) {
         Node node;
         node.kind = NodeKind::kLoopCrossing;
         node.position = p;

@@ -531,8 +531,20 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
   std::vector<char> chosen(net.candidates.size(), 0);
   int cut_rounds = 0, crowd_rounds = 0;
   const int rounds = opt.max_cut_rounds + opt.max_crowd_rounds + static_cast<int>(ladder.size());
+  const auto out_of_work = [&] {
+    failure = {"curve selection: its work budget ended after " + std::to_string(st.rounds) + " solves (" +
+                   std::to_string(st.iterations) + " simplex iterations of a program of " +
+                   std::to_string(st.variables + st.rows) + " variables and rows)",
+               {}};
+    return std::vector<char>{};
+  };
   for (int round = 0; round <= rounds; ++round) {
-    const Model model = build_model(net, clusters, cuts, rules, relax, opt);
+    Model model = build_model(net, clusters, cuts, rules, relax, opt);
+    const double size = static_cast<double>(model.problem.variables.size() + model.problem.rows.size());
+    if (opt.max_simplex_work > 0) {
+      if (st.simplex_work >= opt.max_simplex_work) return out_of_work();
+      model.problem.iteration_limit = std::max(1L, static_cast<long>((opt.max_simplex_work - st.simplex_work) / size));
+    }
     st.variables = static_cast<int>(model.problem.variables.size());
     st.rows = static_cast<int>(model.problem.rows.size());
     milp::Solution sol;
@@ -545,10 +557,14 @@ std::vector<char> solve_connected(const CurveNetwork& net, const std::vector<std
     st.status = sol.limit.empty() ? milp::status_name(sol.status) : "feasible (" + sol.limit + ")";
     st.gap = sol.gap;
     st.nodes += sol.nodes;
+    st.iterations += sol.iterations;
+    st.simplex_work += static_cast<double>(sol.iterations) * size;
     if (sol.status == milp::Status::kError) {
       failure = {"curve selection: " + sol.message, {}};
       return {};
     }
+    if (sol.status == milp::Status::kNoSolution && opt.max_simplex_work > 0 && st.simplex_work >= opt.max_simplex_work)
+      return out_of_work();  // stopped for work, not shown infeasible: nothing to relax
     if (sol.status == milp::Status::kInfeasible || sol.status == milp::Status::kNoSolution) {
       if (next_relaxation < ladder.size()) {
         ladder[next_relaxation].second(relax);

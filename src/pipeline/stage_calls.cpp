@@ -125,6 +125,7 @@ void check_run_options(const RunOptions& options, const RawMesh& input, const st
     throw UsageError("--sdf-smoothing must be between 0 and 10");
   if (options.repair_budget < 0) throw UsageError("--repair-budget must not be negative");
   if (options.repair_work_budget < 0) throw UsageError("--repair-work must not be negative");
+  if (options.selection_work_budget < 0) throw UsageError("--selection-work must not be negative");
   if (options.max_input_faces < 1) throw UsageError("--max-input-faces must be positive");
   if (static_cast<long>(input.polygons.size()) > options.max_input_faces)
     throw InputError(input.source.empty() ? input_path : input.source, 0,
@@ -189,6 +190,7 @@ SelectResult call_selection(const IntakeResult& intake, const NetState& net, lon
   so.k2 = options.k2;
   so.seed = options.seed;
   so.node_limit = node_limit;
+  so.max_simplex_work = options.selection_work_budget;
   so.minimize_length = net.shortest;
   so.relaxations_done = net.relaxations_done;
   so.dropped_loops = net.dropped_loops;

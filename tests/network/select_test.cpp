@@ -244,6 +244,27 @@ TEST(Select, ANetChosenAgainStartsFromTheRelaxationsItNeeded) {
   for (int n = 0; n < second.graph.num_nodes(); ++n) EXPECT_EQ(second.graph.nodes[n], first.sel.graph.nodes[n]);
 }
 
+// The selection's work budget (simplex iterations × program size): one never reached changes
+// nothing; one spent before the program is solved gives no net, with the reason, rather than a
+// relaxed program (an unfinished search shows nothing infeasible).
+TEST(Select, AWorkBudgetEndsTheSelectionWithItsReason) {
+  const Selected free = select_on("shape:table", with_a_5mm_rope());
+  EXPECT_GT(free.sel.stats.simplex_work, 0);
+  SelectOptions roomy = with_a_5mm_rope();
+  roomy.max_simplex_work = 10 * free.sel.stats.simplex_work;
+  const SelectResult same = select_rope_net(free.mesh, free.loops.loops, free.trace, roomy);
+  EXPECT_EQ(same.selected, free.sel.selected);
+  EXPECT_EQ(same.stats.relaxations, free.sel.stats.relaxations);
+  SelectOptions tight = with_a_5mm_rope();
+  tight.max_simplex_work = 1;
+  try {
+    select_rope_net(free.mesh, free.loops.loops, free.trace, tight);
+    ADD_FAILURE() << "a net was chosen on no work";
+  } catch (const NoNetError& e) {
+    EXPECT_NE(std::string(e.what()).find("work budget"), std::string::npos) << e.what();
+  }
+}
+
 // Two key loops that cross at a grazing angle leave a knot where two of its ropes leave in
 // one direction, and no assistant curve to leave out there: one loop is left out instead, and
 // the net is made of the others.

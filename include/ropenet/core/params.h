@@ -48,6 +48,12 @@ struct RunOptions {
   /// plans better, so it need not be solved as far as the first net.
   long selection_node_limit = 10000;
   long reinforcement_node_limit = 2000;
+  /// One selection's solves together, in simplex iterations × program size (variables + rows)
+  /// (`--selection-work`; 0: no bound but the nodes and rounds). Once spent the selection gives
+  /// no net and the repair's cage is tried: a program of thousands of curves spends seconds a
+  /// node. The default is about 20 s of solving on the development machine (~4.6 million a
+  /// second, measured on a program of 2,134 curves and 1,290 rows).
+  double selection_work_budget = 1e8;
   /// Repair tries in all (docs/method/repair.md): nets chosen again without the curves or key
   /// loops through knots that do not settle, and reinforcement loops where no plan is safe.
   /// Each try runs the selection or the tightening and the stages after it again. 0: none.

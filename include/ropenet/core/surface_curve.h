@@ -51,6 +51,14 @@ class CurveFaceIndex {
 /// with near-duplicates (the same crossing seen from two faces) merged.
 std::vector<Vec3> curve_crossings(const TriMesh& mesh, const MeshAdjacency& adj,
                                   const SurfaceCurve& a, const SurfaceCurve& b, double tol = 1e-9);
+/// The same, with b found as curve `b_id` of an index built once over many curves (the answer
+/// is the same, points in the same order).
+std::vector<Vec3> curve_crossings(const TriMesh& mesh, const MeshAdjacency& adj, const SurfaceCurve& a,
+                                  const CurveFaceIndex& index, int b_id, const SurfaceCurve& b, double tol = 1e-9);
+/// The indexed curves with a segment in a face of a's (or across one of a's segments on an
+/// edge), in increasing order: the only ones that can cross it.
+std::vector<int> curves_sharing_faces(const TriMesh& mesh, const MeshAdjacency& adj, const SurfaceCurve& a,
+                                      const CurveFaceIndex& index);
 /// True if curve c crosses or touches any of the `indexed` curves (those `index` was built on).
 bool curve_crosses_any(const TriMesh& mesh, const MeshAdjacency& adj, const SurfaceCurve& c,
                        const CurveFaceIndex& index, const std::vector<const SurfaceCurve*>& indexed,

@@ -26,6 +26,11 @@ struct SelectOptions {
   /// Per MILP solve: branch-and-bound subproblems before the best incumbent is kept. A count,
   /// not a clock, so that a slower machine selects the same net.
   long node_limit = 10000;
+  /// The work of all the selection's solves together, in simplex iterations × the program's
+  /// size (variables + rows), which an iteration's cost follows (0: no bound but the nodes and
+  /// rounds): a program of thousands of curves spends seconds a node, so nodes alone do not
+  /// bound it. Once spent, the selection gives no net, and says so (the repair's cage follows).
+  double max_simplex_work = 0;
   double time_limit_s = 600;        ///< per MILP solve, a guard against a hang only
   int max_cut_rounds = 30;          ///< connectivity cuts
   /// Solves that may add rows keeping knots two knot sizes apart (knot_rules.h); 0: none are
@@ -68,6 +73,8 @@ struct SelectStats {
   double cluster_seconds = 0;  ///< Fréchet distances, MDS, k-means
   double gap = 0;          ///< relative MIP gap of the last solve (0 = optimal)
   long nodes = 0;          ///< branch-and-bound subproblems, all rounds
+  long iterations = 0;     ///< simplex iterations, all rounds
+  double simplex_work = 0; ///< Σ iterations × (variables + rows), all rounds (max_simplex_work)
   std::string status;      ///< of the last solve
   std::vector<std::string> relaxations;  ///< what had to be relaxed, in order
   int selected = 0;        ///< curves chosen

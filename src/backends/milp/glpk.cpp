@@ -21,8 +21,10 @@ void on_glpk_error(void*) { std::longjmp(g_jump, 1); }
 struct SearchProbe {
   double gap = 0;
   long node_limit = 0;
+  long iteration_limit = 0;  // 0: none
   long nodes = 0;       // subproblems created so far
   bool stopped = false; // the node budget ended the search
+  bool out_of_iterations = false;  // the iteration budget did
 };
 
 // Records the gap and stops the search once it has created node_limit subproblems: a count,
@@ -39,6 +41,9 @@ void callback(glp_tree* tree, void* info) {
     probe->nodes = total;
     if (total >= probe->node_limit) {
       probe->stopped = true;
+      glp_ios_terminate(tree);
+    } else if (probe->iteration_limit > 0 && glp_get_it_cnt(glp_ios_get_prob(tree)) >= probe->iteration_limit) {
+      probe->out_of_iterations = true;
       glp_ios_terminate(tree);
     }
   }
@@ -107,6 +112,7 @@ Solution solve(const Problem& p) {
   sol.x.resize(n);
   SearchProbe probe;
   probe.node_limit = p.node_limit;
+  probe.iteration_limit = p.iteration_limit;
   glp_prob* lp = nullptr;
   glp_term_out(GLP_OFF);
   glp_error_hook(on_glpk_error, nullptr);
@@ -150,18 +156,21 @@ Solution solve(const Problem& p) {
     sol.objective = glp_mip_obj_val(lp);
     for (int j = 0; j < n; ++j) sol.x[j] = glp_mip_col_val(lp, j + 1);
     sol.gap = status == GLP_OPT ? 0.0 : probe.gap;
-    if (sol.status == Status::kFeasible) sol.limit = probe.stopped ? "node limit" : "time limit";
+    if (sol.status == Status::kFeasible)
+      sol.limit = probe.stopped ? "node limit" : probe.out_of_iterations ? "iteration limit" : "time limit";
   } else if (status == GLP_NOFEAS || rc == GLP_ENOPFS) {
     sol.status = Status::kInfeasible;
     sol.message = "no integer solution satisfies the constraints";
   } else if (rc == GLP_ESTOP || rc == GLP_ETMLIM) {
     sol.status = Status::kNoSolution;
-    sol.message = rc == GLP_ESTOP ? "node limit reached before any integer solution"
-                                  : "time limit reached before any integer solution";
+    sol.message = rc != GLP_ESTOP           ? "time limit reached before any integer solution"
+                  : probe.out_of_iterations ? "iteration limit reached before any integer solution"
+                                            : "node limit reached before any integer solution";
   } else {
     sol.status = Status::kError;
     sol.message = "glp_intopt returned " + std::to_string(rc);
   }
+  sol.iterations = glp_get_it_cnt(lp);
   glp_delete_prob(lp);
   glp_error_hook(nullptr, nullptr);
   sol.nodes = probe.nodes;

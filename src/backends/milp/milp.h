@@ -29,6 +29,9 @@ struct Problem {
   /// Branch-and-bound subproblems GLPK may create before it stops with its incumbent: the
   /// search limit that keeps results the same on any machine.
   long node_limit = 20000;
+  /// Simplex iterations GLPK may make in all (0: none) before it stops with its incumbent: the
+  /// work of a search whose nodes are dear (a large program), counted the same on any machine.
+  long iteration_limit = 0;
   /// A guard against a hang only, set well above what node_limit takes: a clock makes the
   /// result depend on the machine.
   double time_limit_s = 600;
@@ -49,8 +52,9 @@ struct Solution {
   std::vector<double> x;
   double objective = 0;
   double gap = 0;       ///< relative gap of the incumbent when a limit stopped the search
-  std::string limit;    ///< "node limit" or "time limit" when one stopped the search (kFeasible)
+  std::string limit;    ///< "node limit", "iteration limit" or "time limit" when one stopped the search
   long nodes = 0;       ///< branch-and-bound subproblems created
+  long iterations = 0;  ///< simplex iterations made
   double seconds = 0;
   std::string message;  ///< why, for kError / kInfeasible
 };
