@@ -88,11 +88,13 @@ class LastFacts : public Progress {
 // The teapot at 100 kg: its net holds at one tension, but no anchor pair holds it; a round of
 // reinforcement (a loop over the top) is tried (the run times it), and where the reinforced
 // net's plan is no better the net before it is kept — and the facts the log ends with are that
-// net's.
+// net's. The repair's work is not bounded here: the teapot's cage that holds comes after more
+// than the default work budget (decision 059), and this test is about the reinforcement after it.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
   opt.mass_kg = 100;
   opt.stop_after = Stage::kHoist;
+  opt.repair_work_budget = 0;
   LastFacts facts;
   const std::string teapot = testing::mesh_path("teapot.obj");
   const RunResult r = run_pipeline(load_input(teapot), teapot, opt, &facts);
