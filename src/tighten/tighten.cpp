@@ -248,12 +248,15 @@ class KnotRelaxer {
       bool improved = false;
       for (int tries = 0; tries < 8 && !improved; ++tries, damping *= 4) {
         Eigen::MatrixXd a = jtj;
-        for (int i = 0; i < a.rows(); ++i) a(i, i) += damping * std::max(jtj(i, i), 1e-9);
+        for (int i = 0; i < a.rows(); ++i)
+          a(i, i) += i % 3 == 2 && on[i / 3] ? 1e12 : damping * std::max(jtj(i, i), 1e-9);  // on the surface: no normal move
         Eigen::VectorXd delta = -a.ldlt().solve(jtr);
         if (!delta.allFinite()) continue;
+        for (int k = 0; k < n; ++k)
+          if (on[k]) delta(3 * k + 2) = 0;
         double scale = 1;
         for (int k = 0; k < n; ++k) {
-          const double move = std::hypot(delta(2 * k), delta(2 * k + 1));
+          const double move = delta.segment<3>(3 * k).norm();
           if (move > reach[k]) scale = std::min(scale, reach[k] / move);
         }
         // Backtracking along the step: an edge shrinking towards the knot size (two knots the
@@ -302,13 +305,14 @@ class KnotRelaxer {
 
  private:
   // The one-tension imbalances' finite-difference Jacobian in each knot's two tangent
-  // directions (t1, t2: filled), each knot moved alone by a step within its reach (a quarter
-  // of its knot size or a tenth of its shortest edge, `reach` filled with the largest step
-  // a settling may take there); on: whether it stays on the surface.
+  // directions (t1, t2: filled) and, for a knot in the air, along its normal too, each knot
+  // moved alone by a step within its reach (a quarter of its knot size or a tenth of its
+  // shortest edge, `reach` filled with the largest step a settling may take there); on: whether
+  // it stays on the surface.
   Eigen::MatrixXd one_tension_jacobian(const Eigen::VectorXd& r, std::vector<Vec3>& t1, std::vector<Vec3>& t2,
                                        std::vector<bool>& on, std::vector<double>& reach) {
     const int n = net_.num_nodes();
-    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(3 * n, 2 * n);
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(3 * n, 3 * n);
     for (int k = 0; k < n; ++k) {
       const Vec3 knot = net_.nodes[k];
       const SurfaceDistance::Query q = dist_.query(knot);
@@ -325,12 +329,15 @@ class KnotRelaxer {
       }
       reach[k] = std::min(knot_size_, 0.25 * shortest);
       const double h = std::min(0.25 * knot_size_, 0.1 * shortest);
-      for (int axis = 0; axis < 2; ++axis) {
-        const Vec3 moved = place_knot(knot + h * (axis == 0 ? t1[k] : t2[k]), on[k]);
+      // A knot in the air (two ropes crossing over a hollow) also moves along the normal: the
+      // gap between the ropes it joins is where it balances.
+      for (int axis = 0; axis < (on[k] ? 2 : 3); ++axis) {
+        const Vec3 dir = axis == 0 ? t1[k] : axis == 1 ? t2[k] : normal;
+        const Vec3 moved = place_knot(knot + h * dir, on[k]);
         const Vec3 along = moved - knot;
-        const double d = along.dot(axis == 0 ? t1[k] : t2[k]);
+        const double d = along.dot(dir);
         if (d > 1e-12 && place_knot_and_ropes(k, moved, edges, saved))
-          for (int j : knots_around(k)) jac.block<3, 1>(3 * j, 2 * k + axis) = (one_tension_imbalance(j) - r.segment<3>(3 * j)) / d;
+          for (int j : knots_around(k)) jac.block<3, 1>(3 * j, 3 * k + axis) = (one_tension_imbalance(j) - r.segment<3>(3 * j)) / d;
         net_.nodes[k] = knot;
         for (size_t i = 0; i < edges.size(); ++i) net_.edges[edges[i]].polyline = saved[i];
       }
@@ -338,7 +345,7 @@ class KnotRelaxer {
     return jac;
   }
 
-  // Moves every knot by its part of `delta` (tangent coordinates), drags and shortens every
+  // Moves every knot by its part of `delta` (t1, t2, normal coordinates), drags and shortens every
   // edge; kept (true) if nothing crossed the object, no edge shrank through the knot size, no
   // guarded layout changed and the one-tension imbalance fell below `cost_before`.
   bool try_knot_steps(const Eigen::VectorXd& delta, const std::vector<Vec3>& t1, const std::vector<Vec3>& t2,
@@ -352,7 +359,8 @@ class KnotRelaxer {
       return false;
     };
     for (int k = 0; k < net_.num_nodes(); ++k) {
-      const Vec3 moved = place_knot(nodes[k] + delta(2 * k) * t1[k] + delta(2 * k + 1) * t2[k], on[k]);
+      const Vec3 moved =
+          place_knot(nodes[k] + delta(3 * k) * t1[k] + delta(3 * k + 1) * t2[k] + delta(3 * k + 2) * t1[k].cross(t2[k]), on[k]);
       if (segment_crosses_object(dist_, nodes[k], moved)) return restore();
       net_.nodes[k] = moved;
     }
