@@ -472,7 +472,7 @@ class GraphBuilder {
     loops.erase(std::unique(loops.begin(), loops.end()), loops.end());
     throw AmbiguousKnotError("the ropes at knot " + std::to_string(n) + " leave a gap of " +
                                  std::to_string(static_cast<int>(std::lround(gap * 180 / M_PI))) +
-                                 " degrees (they all pull one way): ",
+                                 " degrees (they all pull one way)",
                              curves, loops);
   }
 
