@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ropenet/core/face_regions.h"
+#include "loops/detail/loop_builders.h"
 #include "ropenet/loops/key_loops.h"
 
 namespace ropenet {
@@ -32,22 +33,6 @@ std::vector<int> hull_2d(const std::vector<Eigen::Vector2d>& pts) {
     std::reverse(order.begin(), order.end());
   }
   return hull;
-}
-
-// The convex hull of closed curves in the plane through `centroid` with normal `normal`, as a
-// closed polyline of their points; empty if it has fewer than three corners.
-Polyline hull_in_plane(const std::vector<SurfaceCurve>& curves, const Vec3& centroid, const Vec3& normal) {
-  const Vec3 u = normal.unitOrthogonal(), v = normal.cross(u);
-  std::vector<Vec3> points;
-  for (const SurfaceCurve& c : curves) points.insert(points.end(), c.points.begin(), c.points.end());
-  std::vector<Eigen::Vector2d> flat;
-  for (const Vec3& p : points) flat.emplace_back((p - centroid).dot(u), (p - centroid).dot(v));
-  const std::vector<int> hull = hull_2d(flat);
-  Polyline loop;
-  if (hull.size() < 3) return loop;
-  for (int k : hull) loop.push_back(points[k]);
-  loop.push_back(loop.front());
-  return loop;
 }
 
 // The 13 plane normals of a cube's symmetry in the principal frame: the 3 axes, then the 6
@@ -169,7 +154,7 @@ std::vector<Polyline> starts_in_planes(const TriMesh& mesh, const std::vector<Ve
         if (c.points.size() >= 3) starts.push_back(closed(c.points));
       continue;
     }
-    Polyline hull = hull_in_plane(sections, origin, normal);
+    Polyline hull = loops_detail::hull_in_plane(sections, origin, normal);
     if (hull.empty()) continue;
     // Of all 13 planes: where the section is one closed curve, it too (and its hull only where
     // that is not the same loop, to 1 %, as it is where the section is convex).
@@ -191,6 +176,20 @@ std::vector<int> all_faces(const TriMesh& mesh) {
 }
 
 }  // namespace
+
+Polyline loops_detail::hull_in_plane(const std::vector<SurfaceCurve>& curves, const Vec3& origin, const Vec3& normal) {
+  const Vec3 u = normal.unitOrthogonal(), v = normal.cross(u);
+  std::vector<Vec3> points;
+  for (const SurfaceCurve& c : curves) points.insert(points.end(), c.points.begin(), c.points.end());
+  std::vector<Eigen::Vector2d> flat;
+  for (const Vec3& p : points) flat.emplace_back((p - origin).dot(u), (p - origin).dot(v));
+  const std::vector<int> hull = hull_2d(flat);
+  Polyline loop;
+  if (hull.size() < 3) return loop;
+  for (int k : hull) loop.push_back(points[k]);
+  loop.push_back(loop.front());
+  return loop;
+}
 
 std::vector<Polyline> cage_loop_starts(const TriMesh& mesh, CageStarts which) {
   Vec3 centroid;

@@ -78,12 +78,6 @@ std::vector<int> waists(const std::vector<double>& length, double ratio) {
   return out;
 }
 
-double total_length(const std::vector<SurfaceCurve>& curves) {
-  double sum = 0;
-  for (const auto& c : curves) sum += c.length();
-  return sum;
-}
-
 // Share of the curve's segments lying in faces of region `which`.
 double share_in_region(const SurfaceCurve& c, const FaceRegions& regions, int which) {
   int inside = 0;
@@ -126,7 +120,13 @@ class Fallback {
       const Vec3 axis = axes_.col(i);
       const auto range = extent_along(mesh_, axis);
       std::vector<double> profile(n);
-      for (int j = 0; j < n; ++j) profile[j] = total_length(plane_sections(mesh_, adj_, axis, offset_at(range, j, n)));
+      // The girth: a rope round the whole section (its hull in the plane). The sections' total
+      // length would count the walls of every hole a plane passes through, and a perforated part
+      // would show a waist at every row of holes.
+      for (int j = 0; j < n; ++j) {
+        const double offset = offset_at(range, j, n);
+        profile[j] = polyline_length(hull_in_plane(plane_sections(mesh_, adj_, axis, offset), offset * axis, axis));
+      }
       std::vector<double> offsets;
       if (!opt_.fallback.principal_sections_only)
         for (int j : waists(profile, opt_.fallback.waist_ratio)) offsets.push_back(offset_at(range, j, n));

@@ -13,8 +13,19 @@ int KeyLoopsResult::count(LoopSource source) const {
                                         [&](const KeyLoop& l) { return l.source == source; }));
 }
 
+namespace {
+
+// The options with the shortest loop raised to the room two knots need (kLoopKnotRoom knot sizes).
+KeyLoopsOptions with_knot_room(KeyLoopsOptions options) {
+  options.min_length = std::max(options.min_length, kLoopKnotRoom * options.knot_size);
+  return options;
+}
+
+}  // namespace
+
 KeyLoopsResult key_loops_from_sdf(const TriMesh& mesh, const SdfResult& sdf,
-                                  const KeyLoopsOptions& options) {
+                                  const KeyLoopsOptions& given) {
+  const KeyLoopsOptions options = with_knot_room(given);
   const MeshAdjacency adj(mesh);
   KeyLoopsResult result;
   result.sdf = sdf;
@@ -42,7 +53,7 @@ KeyLoopsResult compute_key_loops(const TriMesh& mesh, const KeyLoopsOptions& opt
 KeyLoopsResult fallback_key_loops(const TriMesh& mesh, const KeyLoopsOptions& options) {
   const MeshAdjacency adj(mesh);
   KeyLoopsResult result;
-  loops_detail::add_fallback_loops(mesh, adj, options, result.loops, result.notes);
+  loops_detail::add_fallback_loops(mesh, adj, with_knot_room(options), result.loops, result.notes);
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include "ropenet/core/errors.h"
 #include "ropenet/core/signed_distance.h"
 #include "ropenet/core/work_meter.h"
+#include "ropenet/intake/rope_size.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/network/tie_in_loop.h"
 
@@ -126,7 +127,8 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
 // again from the try's first stage, and the repair judges whether it replaces the current one.
 std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const RunOptions& options, Progress* progress,
                               double& repair_seconds, bool& work_ended) {
-  NetRepairScene scene{&intake.surface, intake.center_of_gravity, intake.up};
+  NetRepairScene scene{&intake.surface, intake.center_of_gravity, intake.up,
+                       kKnotSizeRadii * rope_clearance_unit(intake, options)};
   NetRepair repair(scene, repair_options(intake, options));
   NotesOnly quiet(progress);
   const auto start = Clock::now();

@@ -156,6 +156,7 @@ KeyLoopsResult call_key_loops(const IntakeResult& intake, const RunOptions& o, P
   lo.sdf.threads = o.threads;
   lo.segmentation.clusters = o.sdf_clusters;
   lo.segmentation.smoothing = o.sdf_smoothing;
+  lo.knot_size = kKnotSizeRadii * rope_clearance_unit(intake, o);
   KeyLoopsResult loops = compute_key_loops(intake.surface, lo);
   if (progress) {
     for (const std::string& note : loops.notes) progress->note(note);

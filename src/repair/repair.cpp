@@ -282,7 +282,9 @@ void NetRepair::propose_cage_without_a_loop(const NetState& tried, const Proposa
 // Key loops that gave no net at all: the fallback loops alone, from the cross field on.
 void NetRepair::propose_sections(const NetState& current) {
   if (!scene_.surface) return;
-  KeyLoopsResult sections = fallback_key_loops(*scene_.surface);
+  KeyLoopsOptions o;
+  o.knot_size = scene_.knot_size;
+  KeyLoopsResult sections = fallback_key_loops(*scene_.surface, o);
   if (sections.loops.empty()) return;
   bool same = sections.loops.size() == current.loops.loops.size();
   for (const KeyLoop& l : current.loops.loops) same = same && l.source == LoopSource::kFallback;

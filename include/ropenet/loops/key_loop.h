@@ -38,10 +38,19 @@ struct FallbackOptions {
   bool principal_sections_only = false;
 };
 
+/// Knot sizes of rope a key loop needs at least: two knots, each two knot sizes from the other
+/// along both arcs between them.
+constexpr double kLoopKnotRoom = 4;
+
 struct KeyLoopsOptions {
   SdfOptions sdf;
   SegmentationOptions segmentation;
   double min_length = 0.005;     ///< paper §4.1: shorter loops are noise (unit frame)
+  /// The knot's size (unit frame; 0: not known). A key loop must have room for two knots two
+  /// knot sizes apart, so none shorter than kLoopKnotRoom knot sizes is made: a plane section
+  /// round one bar of a perforated or lattice part (a loop a knot could not sit on) is not a
+  /// key loop.
+  double knot_size = 0;
   /// Drop segmentation loops around bumps (they cut off a small piece that hardly stands out).
   bool drop_bump_loops = true;
   /// Replace near-planar segmentation loops (zig-zagging along edges) by their plane section.

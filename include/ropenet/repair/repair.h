@@ -108,6 +108,7 @@ struct NetRepairScene {
   const TriMesh* surface = nullptr;
   Vec3 center_of_gravity = Vec3::Zero();
   Vec3 up = Vec3(0, 0, 1);
+  double knot_size = 0;  ///< unit frame: the fallback loops are long enough to carry two knots
 };
 
 /// The repair loop's policy, one per run. `next` proposes the next try on the current net (none:

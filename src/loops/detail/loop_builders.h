@@ -26,6 +26,11 @@ void drop_bump_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<
 /// section through them, when it follows the loop closely and crosses no other loop.
 void replace_planar_loops(const TriMesh& mesh, const MeshAdjacency& adj, std::vector<KeyLoop>& loops);
 
+/// The convex hull of closed curves in the plane through `origin` with normal `normal`, as a
+/// closed polyline of their points (a rope round all of them, across the gaps between them);
+/// empty if it has fewer than three corners.
+Polyline hull_in_plane(const std::vector<SurfaceCurve>& curves, const Vec3& origin, const Vec3& normal);
+
 /// Adds fallback loops to `loops` where the rule of docs/method/loops.md asks for them;
 /// explains each addition (or failure) in `notes`.
 void add_fallback_loops(const TriMesh& mesh, const MeshAdjacency& adj, const KeyLoopsOptions& options,
