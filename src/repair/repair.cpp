@@ -205,6 +205,15 @@ void NetRepair::propose_shortest(const NetState& current) {
 // a whole — cross-sections through the centroid, each settled as a closed geodesic, the
 // straightest that cross cleanly knotted where they cross, so both ropes pass straight through
 // every knot (decision 051).
+// As for key loops (decision 061): a loop with no room for two knots (round one bar of a
+// lattice, a hole's wall) cannot be a loop of the cage.
+std::vector<Polyline> NetRepair::with_knot_room(std::vector<Polyline> starts) const {
+  starts.erase(std::remove_if(starts.begin(), starts.end(),
+                              [&](const Polyline& l) { return polyline_length(l) < kLoopKnotRoom * scene_.knot_size; }),
+               starts.end());
+  return starts;
+}
+
 void NetRepair::propose_cage(const NetState& current) {
   if (!scene_.surface) return;
   KeyLoopsOptions o;
@@ -229,11 +238,12 @@ void NetRepair::propose_cage(const NetState& current) {
     p.kind = Proposal::Kind::kCage;
     p.answers = Stage::kTighten;
     p.add_loops = sections.loops;
-    p.cage_starts = cage_loop_starts(*scene_.surface, which);
+    p.cage_starts = with_knot_room(cage_loop_starts(*scene_.surface, which));
     if (p.cage_starts.size() < 2) continue;
     // And the same kinds of loop in vertical planes through the plumb line: a cage that holds
     // is lifted only where its rope runs over the top (decision 054).
-    const std::vector<Polyline> lifting = lifting_loop_starts(*scene_.surface, scene_.center_of_gravity, scene_.up, which);
+    const std::vector<Polyline> lifting =
+        with_knot_room(lifting_loop_starts(*scene_.surface, scene_.center_of_gravity, scene_.up, which));
     p.cage_starts.insert(p.cage_starts.end(), lifting.begin(), lifting.end());
     if (which == CageStarts::kThirteenPlanes) p.cage_max_loops = 3;
     p.reason = reason;

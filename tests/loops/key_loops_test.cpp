@@ -6,6 +6,8 @@
 #include <map>
 #include <mutex>
 
+#include "intake/detail/shape_polygonise.h"
+#include "intake/detail/shape_sdf.h"
 #include "ropenet/core/aabb_tree.h"
 #include "ropenet/loops/key_loops.h"
 #include "ropenet/pipeline.h"
@@ -224,6 +226,52 @@ TEST(PlaneSections, OrientedAndCutting) {
   ASSERT_EQ(meridians.size(), 2u);
   EXPECT_EQ(pieces_after_cutting(torus, {&meridians[0]}), 1);  // around the tube: not separating
   EXPECT_EQ(pieces_after_cutting(torus, {&meridians[0], &meridians[1]}), 2);
+}
+
+// A square bar 0.2 wide and 1 long (along z), drilled through along x at four heights (holes of
+// radius 0.05): a perforated part.
+TriMesh drilled_bar() {
+  const auto field = [](const Vec3& p) {
+    double d = intake_detail::sd_rounded_box(p, Vec3::Zero(), Vec3(0.1, 0.1, 0.5), 0.005);
+    for (double z : {-0.3, -0.1, 0.1, 0.3}) d = std::max(d, 0.05 - std::hypot(p.y(), p.z() - z));
+    return d;
+  };
+  return intake_detail::polygonise_field(field, Box3{Vec3(-0.12, -0.12, -0.52), Vec3(0.12, 0.12, 0.52)}, 0.012);
+}
+
+// The fallback's loops round the whole bar (sections across it, all points at one height, as
+// long as its outline).
+int loops_across(const std::vector<KeyLoop>& loops) {
+  int n = 0;
+  for (const KeyLoop& l : loops) {
+    double low = 1e9, high = -1e9;
+    for (const Vec3& p : l.curve.points) {
+      low = std::min(low, p.z());
+      high = std::max(high, p.z());
+    }
+    n += high - low < 0.02 && l.length > 0.7;
+  }
+  return n;
+}
+
+TEST(KeyLoops, APerforatedBarHasNoWaistAtItsHolesAndNoLoopRoundAHoleWall) {
+  const TriMesh mesh = drilled_bar();
+  // The girth (a rope round the whole section) is the same all along the bar: no waist, one
+  // section across it, through the centroid. The sections' total length would show a waist
+  // between every two holes (each hole adds its wall to the sections through it).
+  KeyLoopsOptions o;
+  const KeyLoopsResult plain = fallback_key_loops(mesh, o);
+  EXPECT_EQ(loops_across(plain.loops), 1);
+  // Sections along the bar pass through the holes: each hole's wall is a loop 2π × 0.05 long,
+  // round which no knot could sit. With room for two knots of size 0.1 asked (0.4 of rope),
+  // none is made; the bar's outline is.
+  double shortest = 1e9;
+  for (const KeyLoop& l : plain.loops) shortest = std::min(shortest, l.length);
+  EXPECT_LT(shortest, 0.4);
+  o.knot_size = 0.1;
+  const KeyLoopsResult roomy = fallback_key_loops(mesh, o);
+  ASSERT_FALSE(roomy.loops.empty());
+  for (const KeyLoop& l : roomy.loops) EXPECT_GE(l.length, kLoopKnotRoom * o.knot_size);
 }
 
 }  // namespace

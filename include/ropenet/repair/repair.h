@@ -154,6 +154,7 @@ class NetRepair {
   void propose_sections(const NetState& current);
   void propose_shortest(const NetState& current);
   void propose_cage(const NetState& current);
+  std::vector<Polyline> with_knot_room(std::vector<Polyline> starts) const;
   void propose_cage_without_a_loop(const NetState& tried, const Proposal& cage);
 
   NetRepairScene scene_;
