@@ -478,13 +478,15 @@ TEST(HoistPlan, TheTopOverTheCentreOfGravityIsWhereThePlumbLineEnters) {
   EXPECT_FALSE(top_on_plumb_line(torus, hole, Vec3::UnitZ()).has_value());
 }
 
-TEST(HoistPlan, APieceInTheAirThatLandsOnAnEdgeBearsOnTheFacesBeyondIt) {
+TEST(HoistPlan, TheMugsWrittenNetHasAPlanThatHoldsWithItsKnotsBalanced) {
   // The mug's slings lift the rope into V's whose pieces land on its rim; the rope goes on over
-  // the rim, and only the rim's outer face can take the pull down it. With the contact of the
-  // landing point alone no pair held. (The first net's statics: no reinforcement round.)
+  // the rim, and only the faces beyond can take the pull down it (add_stretch_contact in
+  // net_statics.cpp). That case was found on the mug's first (field) net, which is another one
+  // since its fallback loops are placed at the girth's waists (decision 061): on it no pair
+  // holds, with that contact or without, so it no longer tests the contact. The net the mug is
+  // written with is the cage the repair makes; its plan is judged here.
   RunOptions opt;
   opt.mass_kg = 100;
-  opt.repair_budget = 0;
   const RunResult r = hoisted("shape:mug", opt);
   ASSERT_TRUE(r.hoist_stats.has_value());
   EXPECT_GT(r.hoist_stats->feasible_pairs, 0);
