@@ -248,12 +248,12 @@ class KnotRelaxer {
       bool improved = false;
       for (int tries = 0; tries < 8 && !improved; ++tries, damping *= 4) {
         Eigen::MatrixXd a = jtj;
+        // A knot on the surface has no normal column (it is all zero): pinned, its normal move
+        // solves to zero.
         for (int i = 0; i < a.rows(); ++i)
-          a(i, i) += i % 3 == 2 && on[i / 3] ? 1e12 : damping * std::max(jtj(i, i), 1e-9);  // on the surface: no normal move
+          a(i, i) += i % 3 == 2 && on[i / 3] ? 1e12 : damping * std::max(jtj(i, i), 1e-9);
         Eigen::VectorXd delta = -a.ldlt().solve(jtr);
         if (!delta.allFinite()) continue;
-        for (int k = 0; k < n; ++k)
-          if (on[k]) delta(3 * k + 2) = 0;
         double scale = 1;
         for (int k = 0; k < n; ++k) {
           const double move = delta.segment<3>(3 * k).norm();
