@@ -266,6 +266,11 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
     if (why.empty() && j.stats.holds_at_one_tension) {
       t = std::move(j);
       unwritable.clear();
+    } else if (progress) {
+      progress->note("the whole net shortened at once is not kept either: " +
+                     (why.empty() ? "it would slide at one tension (" + std::to_string(j.stats.sliding_knots) +
+                                        " knots, worst " + std::to_string(j.stats.max_one_tension_friction_held).substr(0, 6) + ")"
+                                  : why));
     }
   }
   if (progress) {
