@@ -92,6 +92,8 @@ NetState proposed(const NetState& current, const Proposal& p, const IntakeResult
       next.cage_left_out = p.cage_left_out;
       next.cage_settled = p.cage_settled;
       break;
+    case Proposal::Kind::kPaper:  // from the key loops the run began with, which `current` holds
+      break;
     case Proposal::Kind::kRemakeAround:
       if (p.replace_loops)
         next.loops.loops = p.add_loops;
@@ -144,8 +146,10 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
     const long node_limit =
         p->kind == Proposal::Kind::kRemakeAround || p->kind == Proposal::Kind::kCage ? options.reinforcement_node_limit : options.selection_node_limit;
     // A try may spend what is left of the work budget (at least one query: 0 means no bound).
-    const long long work_left =
-        options.repair_work_budget > 0 ? std::max(1LL, options.repair_work_budget - repair.work_spent()) : 0;
+    // The paper's net is bounded as a run's first net is, by its step counts alone.
+    const long long work_left = options.repair_work_budget > 0 && p->kind != Proposal::Kind::kPaper
+                                    ? std::max(1LL, options.repair_work_budget - repair.work_spent())
+                                    : 0;
     if (tried.failure.empty())
       make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr, work_left);
     if (repair.judge(net, tried, *p, seconds_since(try_start), surface_queries_made() - work_before))
@@ -233,10 +237,15 @@ RunResult run_pipeline(const RawMesh& input, const std::string& input_path, cons
 
   NetState net;
   first(Stage::kLoops, [&] { net.loops = call_key_loops(result.intake, options, progress); });
-  make_net(net, Stage::kField, options.selection_node_limit, result.intake, options, progress, progress);
+  // The cage leads where its tightening is run and repairs are allowed (decision 062): the
+  // repair makes the first net. Else the paper's net, as the stages asked for.
+  const bool cage_first = runs(Stage::kTighten, options) && options.repair_budget > 0;
+  if (!cage_first)
+    make_net(net, Stage::kField, options.selection_node_limit, result.intake, options, progress, progress);
   double repair_seconds = 0;
   bool work_ended = false;
-  result.attempts = repaired(net, result.intake, options, progress, repair_seconds, work_ended);
+  if (cage_first || !nothing_made(net))  // a run stopped before selection has nothing to repair
+    result.attempts = repaired(net, result.intake, options, progress, repair_seconds, work_ended);
   if (work_ended) {  // the reason there is no net says the search was cut short
     const std::string ended = " (the repair's work budget ended after " + std::to_string(result.attempts.size()) + " tries)";
     if (!net.failure.empty()) net.failure += ended;

@@ -52,6 +52,9 @@ std::string net_outcome(const NetState& s) {
 
 const double kAlongOverloadedEdge[] = {0.5, 1.0 / 3, 2.0 / 3};
 
+// Loops in a cage's first tries: a parcel's three ribbons, each pair crossing twice.
+constexpr int kParcelLoops = 3;
+
 }  // namespace
 
 Stage Proposal::first_stage() const {
@@ -60,6 +63,7 @@ Stage Proposal::first_stage() const {
     case Kind::kTieIn: return Stage::kTighten;
     case Kind::kShortest: return Stage::kSelect;
     case Kind::kCage: return Stage::kField;
+    case Kind::kPaper: return Stage::kField;
   }
   return Stage::kSelect;
 }
@@ -75,10 +79,39 @@ NetRepair::NetRepair(const NetRepairScene& scene, const NetRepairOptions& option
 long long NetRepair::work_spent() const {
   long long spent = 0;
   for (const Attempt& a : attempts_) spent += a.work;
-  return spent;
+  return spent - paper_work_;
+}
+
+bool nothing_made(const NetState& s) { return !s.selection && !s.tightened && s.failure.empty(); }
+
+// Before any net (decision 062): a net tied from one rope and pulled tight carries one tension,
+// and a knot balances frictionlessly at one tension only where its four ropes are two straight
+// strands crossing; the cage's are, by construction. So the cage first, while budget is left;
+// where none holds, the paper's net around the key loops (§4), whatever is left — the run
+// always ends with a net or the reason there is none.
+std::optional<Proposal> NetRepair::first_net(const NetState& current) {
+  if (!cage_tried_) {
+    cage_tried_ = true;
+    propose_cage(current);
+  }
+  const bool budget_left =
+      tries_left() > 0 && !work_budget_ended_ && (options_.work_budget <= 0 || work_spent() < options_.work_budget);
+  if (!queue_.empty() && budget_left) {
+    Proposal p = std::move(queue_.front());
+    queue_.pop_front();
+    return p;
+  }
+  queue_.clear();
+  Proposal p;
+  p.kind = Proposal::Kind::kPaper;
+  p.answers = Stage::kSelect;
+  p.reason = attempts_.empty() ? "no cage of loops could be made on this object" : "no cage held at one tension";
+  p.text = "make the paper's net: assistant curves along the cross field of the key loops, selected as the longest";
+  return p;
 }
 
 std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std::string>* notes) {
+  if (nothing_made(current)) return paper_tries_ == 0 ? first_net(current) : std::nullopt;
   if (tries_left() <= 0 || work_budget_ended_) return std::nullopt;
   // Where there is no net to write, first, once: a net of straight strands, which needs nothing
   // of the nets that failed but the object.
@@ -222,18 +255,29 @@ void NetRepair::propose_cage(const NetState& current) {
   if (sections.loops.empty()) return;
   const std::string reason = !current.failure.empty()     ? current.failure
                              : !current.unwritable.empty() ? current.unwritable
+                             : !current.tightened          ? "first, a net whose knots are straight crossings (decision 062)"
                                                            : "the tightened net would slide at one tension (" +
                                                                  std::to_string(current.tightened->stats.sliding_knots) + " knots)";
   // Three starts, in turn, all through the centroid: the cross-sections normal to the principal
   // axes (each component a loop), their convex hulls in their planes (round the whole object,
-  // across its hollows), and the sections and hulls of 13 planes; each time the cage takes the
-  // straightest loops that cross cleanly (of the 13 planes', at most three: the same few closed
-  // geodesics come from many starts, and more would only add knots).
-  const std::pair<CageStarts, const char*> starts[] = {
-      {CageStarts::kPrincipalSections, " cross-sections through the centroid normal to the principal axes"},
-      {CageStarts::kPrincipalHulls, " loops round the object in its principal planes (the sections' hulls)"},
-      {CageStarts::kThirteenPlanes, " loops round the object in 13 planes through its centroid (sections and hulls)"}};
-  for (const auto& [which, what] : starts) {
+  // across its hollows), and the sections and hulls of 13 planes. Each time the cage takes at
+  // most three of the straightest loops that cross cleanly, as a parcel is tied with three
+  // ribbons (the paper's simplicity, §3: every loop more is knots more, each a place the cage may
+  // not settle, and a try of many loops costs most; decision 062). Where none of those holds,
+  // the principal sections once more with as many loops as cross cleanly: a ring needs a loop
+  // through its hole and round each side of it.
+  struct Start {
+    CageStarts which;
+    int max_loops;
+    const char* what;
+  };
+  const Start starts[] = {
+      {CageStarts::kPrincipalSections, kParcelLoops, " cross-sections through the centroid normal to the principal axes"},
+      {CageStarts::kPrincipalHulls, kParcelLoops, " loops round the object in its principal planes (the sections' hulls)"},
+      {CageStarts::kThirteenPlanes, kParcelLoops, " loops round the object in 13 planes through its centroid (sections and hulls)"},
+      {CageStarts::kPrincipalSections, 0,
+       " cross-sections through the centroid normal to the principal axes (as many as cross cleanly)"}};
+  for (const auto& [which, max_loops, what] : starts) {
     Proposal p;
     p.kind = Proposal::Kind::kCage;
     p.answers = Stage::kTighten;
@@ -245,7 +289,7 @@ void NetRepair::propose_cage(const NetState& current) {
     const std::vector<Polyline> lifting =
         with_knot_room(lifting_loop_starts(*scene_.surface, scene_.center_of_gravity, scene_.up, which));
     p.cage_starts.insert(p.cage_starts.end(), lifting.begin(), lifting.end());
-    if (which == CageStarts::kThirteenPlanes) p.cage_max_loops = 3;
+    p.cage_max_loops = max_loops;
     p.reason = reason;
     p.text = "make a cage of the straightest of " + std::to_string(p.cage_starts.size()) + what +
              ", each settled as a closed geodesic, knotted where they cross";
@@ -313,7 +357,9 @@ void NetRepair::propose_sections(const NetState& current) {
 bool NetRepair::judge(const NetState& current, const NetState& tried, const Proposal& proposal, double seconds,
                       long long work) {
   bool keep = false;
-  if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
+  if (proposal.kind == Proposal::Kind::kPaper)
+    keep = true;  // it replaces no net: what it makes, or the reason it makes none, is the run's
+  else if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
     keep = holds_at_one_tension(tried);
   else if (!current.failure.empty())
     keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none
@@ -328,6 +374,10 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   a.seconds = seconds;
   a.work = work;
   attempts_.push_back(std::move(a));
+  if (proposal.kind == Proposal::Kind::kPaper) {
+    ++paper_tries_;
+    paper_work_ += work;
+  }
   if (!keep && proposal.kind == Proposal::Kind::kCage) propose_cage_without_a_loop(tried, proposal);
   if (keep) {
     queue_.clear();

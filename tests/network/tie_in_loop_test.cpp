@@ -17,6 +17,7 @@ const RunResult& tightened_sphere() {
   static const RunResult r = [] {
     RunOptions o;
     o.stop_after = Stage::kTighten;
+    o.repair_budget = 0;  // the paper's net, of field-aligned curves (with repairs the cage leads)
     return run_pipeline(load_input("shape:sphere"), "shape:sphere", o);
   }();
   return r;

@@ -71,14 +71,14 @@ TEST(Repair, ANetThatDoesNotSettleGetsTheCageAndNothingElse) {
     EXPECT_EQ(p->kind, Proposal::Kind::kCage);
     EXPECT_FALSE(repair.judge(net, failed, *p, 0.1));
     EXPECT_EQ(repair.attempts().back().outcome.rfind("not kept", 0), 0u);
-    ASSERT_LE(++cages, 3);
+    ASSERT_LE(++cages, 4);
   }
-  EXPECT_EQ(cages, 3);
+  EXPECT_EQ(cages, 4);  // three starts of at most three loops, then the sections with as many as fit
 }
 
 TEST(Repair, TheBudgetBoundsEveryTry) {
   const TriMesh sphere = make_shape("sphere");
-  for (int budget : {0, 1, 2}) {  // three cages could be tried
+  for (int budget : {0, 1, 2}) {  // four cages could be tried
     NetRepair repair(NetRepairScene{&sphere, Vec3::Zero(), Vec3::UnitZ()}, options(budget));
     NetState net = unsettled_net();
     int tries = 0;
@@ -113,7 +113,7 @@ TEST(Repair, TheWorkBudgetEndsTheTries) {
     }
     if (budget == 0) {
       EXPECT_FALSE(repair.work_budget_ended());
-      EXPECT_GE(tries, 3);  // the three cages: the tries ran out by themselves
+      EXPECT_GE(tries, 4);  // the four cages: the tries ran out by themselves
     } else {
       EXPECT_TRUE(repair.work_budget_ended());
       EXPECT_EQ(tries, (budget + 99) / 100);  // tries begun while work was left
@@ -131,7 +131,7 @@ TEST(Repair, KeyLoopsThatGiveNoNetAreReplacedByCrossSectionsOnce) {
   none.loops.loops.resize(1);  // one segmentation loop
   none.failure = "curve selection is infeasible";
   std::optional<Proposal> p = repair.next(none);
-  for (int cages = 0; p && p->kind == Proposal::Kind::kCage && cages < 3; ++cages) {  // the cages first (tested below), here no better
+  for (int cages = 0; p && p->kind == Proposal::Kind::kCage && cages < 4; ++cages) {  // the cages first (tested below), here no better
     EXPECT_FALSE(repair.judge(none, none, *p, 0.1));
     p = repair.next(none);
   }
@@ -175,7 +175,7 @@ TEST(Repair, ANetThatSlidesAtOneTensionIsChosenAgainAsTheShortestOnce) {
   EXPECT_TRUE(again.judge(slides, holds, q, 0.1));
 }
 
-TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHullsThenThirteenPlanes) {
+TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHullsThirteenPlanesThenAllSections) {
   const TriMesh sphere = make_shape("sphere");
   const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
   NetRepair repair(scene, options(10));
@@ -207,6 +207,12 @@ TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHu
   EXPECT_EQ(planes.cage_starts.size(), 17u);
   for (const Polyline& start : planes.cage_starts) EXPECT_NEAR(polyline_length(start), 2 * M_PI * 0.5, 0.05);
   EXPECT_FALSE(repair.judge(slides, cage_slides, planes, 0.1));
+  for (const Proposal* first : {&*p, &hulls, &planes}) EXPECT_EQ(first->cage_max_loops, 3);  // a parcel's ribbons
+  const Proposal all = *repair.next(slides);  // then the sections again, as many as cross cleanly
+  EXPECT_EQ(all.kind, Proposal::Kind::kCage);
+  EXPECT_EQ(all.cage_starts.size(), p->cage_starts.size());
+  EXPECT_EQ(all.cage_max_loops, 0);
+  EXPECT_FALSE(repair.judge(slides, cage_slides, all, 0.1));
   EXPECT_FALSE(repair.next(slides).has_value());  // once: nothing else for a net whose plan is not in question
   NetRepair again(scene, options(10));
   again.judge(slides, still, *again.next(slides), 0.1);
@@ -247,9 +253,9 @@ TEST(Repair, ANetThatSlidesIsNotReinforced) {
   while (const std::optional<Proposal> p = repair.next(slides)) {
     EXPECT_TRUE(p->kind == Proposal::Kind::kShortest || p->kind == Proposal::Kind::kCage) << p->text;
     EXPECT_FALSE(repair.judge(slides, still, *p, 0.1));
-    ASSERT_LE(++tries, 4);
+    ASSERT_LE(++tries, 5);
   }
-  EXPECT_EQ(tries, 4);  // the shortest net and the three cages
+  EXPECT_EQ(tries, 5);  // the shortest net and the four cages
 }
 
 // A cage of three loops that does not settle: the next try is the same cage without the loop
@@ -292,6 +298,46 @@ TEST(Repair, ACageThatDoesNotSettleIsMadeAgainWithoutTheLoopThroughMostOfItsUnse
   EXPECT_TRUE(next.cage_left_out.empty());
   EXPECT_EQ(next.cage_max_loops, first.cage_max_loops);
   EXPECT_TRUE(next.cage_settled.empty());
+}
+
+// Before any net is made: the cage from its three starts, and where none holds, the paper's
+// net — even once the budget is spent, and only once; it is not a repair try, so what follows on
+// its net has the whole budget (decision 062).
+TEST(Repair, BeforeAnyNetTheCageComesFirstThenThePapersNetWhateverTheBudget) {
+  const TriMesh sphere = make_shape("sphere");
+  const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
+  for (int budget : {1, 10}) {
+    NetRepair repair(scene, options(budget));
+    NetState none;
+    none.loops.loops.resize(2);  // the key loops the run began with
+    ASSERT_TRUE(nothing_made(none));
+    NetState failed;
+    failed.failure = "no cage of loops";
+    int cages = 0;
+    std::optional<Proposal> p = repair.next(none);
+    for (; p && p->kind == Proposal::Kind::kCage; p = repair.next(none)) {
+      EXPECT_FALSE(repair.judge(none, failed, *p, 0.1, 100));
+      ASSERT_LE(++cages, 4);
+    }
+    EXPECT_EQ(cages, std::min(budget, 4));
+    ASSERT_TRUE(p.has_value());
+    EXPECT_EQ(p->kind, Proposal::Kind::kPaper);
+    EXPECT_EQ(p->first_stage(), Stage::kField);
+    NetState slides = unsettled_net();  // the paper's net: kept, whatever it is
+    slides.unwritable.clear();
+    slides.tightened->stats.holds_at_one_tension = false;
+    slides.tightened->stats.sliding_knots = 1;
+    EXPECT_TRUE(repair.judge(none, slides, *p, 0.1, 1000));
+    EXPECT_EQ(repair.work_spent(), 100LL * cages);  // its queries are not the repair's
+    EXPECT_EQ(repair.tries_left(), budget - cages);
+    const std::optional<Proposal> after = repair.next(slides);
+    if (budget > cages) {  // it slides: the shortest net, and no cage again
+      ASSERT_TRUE(after.has_value());
+      EXPECT_EQ(after->kind, Proposal::Kind::kShortest);
+    } else {
+      EXPECT_FALSE(after.has_value());
+    }
+  }
 }
 
 TEST(Repair, ASettledNetWithASafePlanNeedsNoRepair) {

@@ -73,6 +73,7 @@ struct Proposal {
     kTieIn,         ///< tie loops into the tightened net as it stands (from tightening)
     kShortest,      ///< choose the shortest net instead of the longest (from selection)
     kCage,          ///< the shortest net around the principal cross-sections alone (from the cross field)
+    kPaper,         ///< the paper's net around the key loops (from the cross field): where no cage came first
   };
   Kind kind = Kind::kShortest;
   Stage answers = Stage::kTighten;    ///< the stage whose result it repairs
@@ -114,6 +115,10 @@ struct NetRepairScene {
 /// The repair loop's policy, one per run. `next` proposes the next try on the current net (none:
 /// the net is final, good or not); `judge` says whether the try's net replaces the current one.
 /// The policy (docs/method/repair.md):
+/// - before any net is made (the pipeline leads with the cage, decision 062): the cage of
+///   closed geodesics, kept only if it holds at one tension; where none does, the paper's net
+///   around the key loops, whatever budget is left (it is the method, not a repair: its try
+///   counts against neither budget);
 /// - a net that does not hold at one tension (none, one that does not settle, one that would
 ///   slide): once, a cage of closed geodesics (network/cage_net.h), kept only if it holds;
 /// - no net at all (a stage could not make its part from these key loops: the selection
@@ -141,9 +146,9 @@ class NetRepair {
              long long work = 0);
 
   const std::vector<Attempt>& attempts() const { return attempts_; }
-  /// Budget left (tries).
-  int tries_left() const { return options_.budget - static_cast<int>(attempts_.size()); }
-  /// Surface queries the tries have made so far.
+  /// Budget left (tries; the paper's net is not a repair try).
+  int tries_left() const { return options_.budget - (static_cast<int>(attempts_.size()) - paper_tries_); }
+  /// Surface queries the repair tries have made so far (the paper's net's not counted).
   long long work_spent() const;
   /// Whether the tries stopped because `work_budget` was spent.
   bool work_budget_ended() const { return work_budget_ended_; }
@@ -156,6 +161,7 @@ class NetRepair {
   void propose_cage(const NetState& current);
   std::vector<Polyline> with_knot_room(std::vector<Polyline> starts) const;
   void propose_cage_without_a_loop(const NetState& tried, const Proposal& cage);
+  std::optional<Proposal> first_net(const NetState& current);
 
   NetRepairScene scene_;
   NetRepairOptions options_;
@@ -167,7 +173,13 @@ class NetRepair {
   bool sections_tried_ = false;         ///< the net was made around the fallback loops once
   bool shortest_tried_ = false;         ///< the shortest net was tried once
   bool cage_tried_ = false;             ///< the cage of cross-sections was tried once
+  int paper_tries_ = 0;                 ///< attempts that made the paper's net (not repair tries)
+  long long paper_work_ = 0;            ///< the surface queries those made
 };
+
+/// Whether no net was made yet: no selection, no tightening, no stage's failure (the pipeline
+/// leads with the cage from such a state).
+bool nothing_made(const NetState& s);
 
 /// Whether a net's plan is better than another's: safe, or holding where the other does not,
 /// or holding with a smaller maximum stress.
