@@ -142,6 +142,11 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
       exhausted_ = true;
     }
   }
+  // The kept cage's plan is still not safe once reinforced: the other cage starts (decision 063).
+  if (queue_.empty() && exhausted_ && !later_cages_.empty() && current.hoist && !current.hoist->plan.valid) {
+    queue_.swap(later_cages_);
+    later_cages_.clear();
+  }
   if (queue_.empty()) return std::nullopt;
   if (options_.work_budget > 0 && work_spent() >= options_.work_budget) {  // a try is due, but no work is left
     if (notes)
@@ -166,6 +171,22 @@ bool NetRepair::slings_can_carry(const HoistPlan& plan, std::vector<std::string>
                      " N, over the rope's working load limit of " + shortened(plan.material.working_load_limit_n, 7) +
                      " N, whatever the net");
   return false;
+}
+
+// The cap on a cage's loops cut this start's cage short only where the cage reached it: where it
+// did not, the same starts without the cap make the same cage, and that try is dropped.
+void NetRepair::drop_uncapped(int cage_id) {
+  for (std::deque<Proposal>* q : {&queue_, &later_cages_})
+    q->erase(std::remove_if(q->begin(), q->end(), [&](const Proposal& p) { return p.cage_uncaps == cage_id; }),
+             q->end());
+}
+
+// A cage that holds at one tension but has no safe plan does not end the cage's starts where a
+// two-leg bridle of this rope could carry the weight: another start's cage may carry rope where
+// slings reach, or share the load better (decision 063). The best plan of the cages that hold
+// stands; where the rope is too weak whatever the net, the first that holds does.
+bool NetRepair::cage_search_goes_on(const NetState& kept) const {
+  return kept.hoist && !kept.hoist->plan.valid && slings_can_carry(kept.hoist->plan, nullptr);
 }
 
 // Paper §5.2, loop reinforcement: closed field-aligned loops through the overloaded edges (at
@@ -277,9 +298,12 @@ void NetRepair::propose_cage(const NetState& current) {
       {CageStarts::kThirteenPlanes, kParcelLoops, " loops round the object in 13 planes through its centroid (sections and hulls)"},
       {CageStarts::kPrincipalSections, 0,
        " cross-sections through the centroid normal to the principal axes (as many as cross cleanly)"}};
+  int id = 0;
   for (const auto& [which, max_loops, what] : starts) {
     Proposal p;
     p.kind = Proposal::Kind::kCage;
+    p.cage_id = id++;
+    if (max_loops == 0) p.cage_uncaps = 0;  // the first start's, all the loops that cross cleanly
     p.answers = Stage::kTighten;
     p.add_loops = sections.loops;
     p.cage_starts = with_knot_room(cage_loop_starts(*scene_.surface, which));
@@ -359,8 +383,11 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
   bool keep = false;
   if (proposal.kind == Proposal::Kind::kPaper)
     keep = true;  // it replaces no net: what it makes, or the reason it makes none, is the run's
-  else if (proposal.kind == Proposal::Kind::kShortest || proposal.kind == Proposal::Kind::kCage)
+  else if (proposal.kind == Proposal::Kind::kShortest)
     keep = holds_at_one_tension(tried);
+  else if (proposal.kind == Proposal::Kind::kCage)  // a cage that holds, and lifts better than the one that holds now
+    keep = holds_at_one_tension(tried) &&
+           (!holds_at_one_tension(current) || (tried.hoist && current.hoist && plans_better(*tried.hoist, *current.hoist)));
   else if (!current.failure.empty())
     keep = tried.failure.empty() && tried.selection.has_value();  // a net where there was none
   else  // a better plan, on a net that holds at one tension wherever the current one does
@@ -378,7 +405,17 @@ bool NetRepair::judge(const NetState& current, const NetState& tried, const Prop
     ++paper_tries_;
     paper_work_ += work;
   }
-  if (!keep && proposal.kind == Proposal::Kind::kCage) propose_cage_without_a_loop(tried, proposal);
+  // A cage that does not settle is tried again without a loop only while no net holds; one that
+  // settles is repaired no further, and holds the search only if it lifts (decision 063).
+  if (!keep && proposal.kind == Proposal::Kind::kCage && !holds_at_one_tension(current))
+    propose_cage_without_a_loop(tried, proposal);
+  if (proposal.kind == Proposal::Kind::kCage && proposal.cage_left_out.empty() &&
+      proposal.cage_max_loops > 0 && static_cast<int>(tried.cage_chosen.size()) < proposal.cage_max_loops)
+    drop_uncapped(proposal.cage_id);
+  if (keep && proposal.kind == Proposal::Kind::kCage && cage_search_goes_on(tried)) {
+    // The kept cage is reinforced first (the paper's remedy, §5.2); the other starts after.
+    later_cages_.insert(later_cages_.begin(), queue_.begin(), queue_.end());
+  }
   if (keep) {
     queue_.clear();
     exhausted_ = false;

@@ -73,7 +73,37 @@ TEST(Repair, ANetThatDoesNotSettleGetsTheCageAndNothingElse) {
     EXPECT_EQ(repair.attempts().back().outcome.rfind("not kept", 0), 0u);
     ASSERT_LE(++cages, 4);
   }
-  EXPECT_EQ(cages, 4);  // three starts of at most three loops, then the sections with as many as fit
+  // Three starts of at most three loops; the sections with as many as fit would make the first
+  // start's cage again, as it did not reach the cap (no cage at all).
+  EXPECT_EQ(cages, 3);
+}
+
+// The first start's cage again without the cap on its loops comes only where the cap cut that
+// cage short (it reached three loops), after the other starts.
+TEST(Repair, TheCapOnACagesLoopsIsLiftedOnlyWhereItCutTheFirstCageShort) {
+  const TriMesh sphere = make_shape("sphere");
+  const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
+  for (int reached : {2, 3}) {
+    NetRepair repair(scene, options(10));
+    NetState none;
+    none.loops.loops.resize(2);
+    NetState made;  // a cage of `reached` loops that was not written (nothing to leave out then)
+    made.failure = "no room";
+    for (int l = 0; l < reached; ++l) made.cage_chosen.push_back(l);
+    std::vector<Proposal> cages;
+    for (std::optional<Proposal> p = repair.next(none); p && p->kind == Proposal::Kind::kCage; p = repair.next(none)) {
+      cages.push_back(*p);
+      EXPECT_FALSE(repair.judge(none, made, *p, 0.1, 100));
+      ASSERT_LE(cages.size(), 4u);
+    }
+    ASSERT_EQ(cages.size(), reached == 3 ? 4u : 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(cages[i].cage_max_loops, 3);
+    if (reached == 3) {
+      EXPECT_EQ(cages[3].cage_max_loops, 0);
+      EXPECT_EQ(cages[3].cage_uncaps, cages[0].cage_id);
+      EXPECT_EQ(cages[3].cage_starts.size(), cages[0].cage_starts.size());
+    }
+  }
 }
 
 TEST(Repair, TheBudgetBoundsEveryTry) {
@@ -113,7 +143,7 @@ TEST(Repair, TheWorkBudgetEndsTheTries) {
     }
     if (budget == 0) {
       EXPECT_FALSE(repair.work_budget_ended());
-      EXPECT_GE(tries, 4);  // the four cages: the tries ran out by themselves
+      EXPECT_GE(tries, 3);  // the three cages: the tries ran out by themselves
     } else {
       EXPECT_TRUE(repair.work_budget_ended());
       EXPECT_EQ(tries, (budget + 99) / 100);  // tries begun while work was left
@@ -197,7 +227,10 @@ TEST(Repair, ANetThatSlidesEvenAsTheShortestIsMadeAgainAsACageOnceFromSectionsHu
   for (const KeyLoop& l : p->add_loops) EXPECT_EQ(l.source, LoopSource::kFallback);
   NetState cage_slides = slides;
   cage_slides.cage = true;
-  EXPECT_FALSE(repair.judge(slides, cage_slides, *p, 0.1));  // kept only if it holds
+  NetState three_loops = cage_slides;  // the first start's cage reached the cap
+  three_loops.cage_chosen = {0, 1, 2};
+  three_loops.tightened.reset();       // and was not tightened (no loop to leave out)
+  EXPECT_FALSE(repair.judge(slides, three_loops, *p, 0.1));  // kept only if it holds
   const Proposal hulls = *repair.next(slides);               // then from the sections' hulls
   EXPECT_EQ(hulls.kind, Proposal::Kind::kCage);
   EXPECT_EQ(hulls.cage_starts.size(), 7u);
@@ -255,7 +288,7 @@ TEST(Repair, ANetThatSlidesIsNotReinforced) {
     EXPECT_FALSE(repair.judge(slides, still, *p, 0.1));
     ASSERT_LE(++tries, 5);
   }
-  EXPECT_EQ(tries, 5);  // the shortest net and the four cages
+  EXPECT_EQ(tries, 4);  // the shortest net and the three cages (none reached the cap on its loops)
 }
 
 // A cage of three loops that does not settle: the next try is the same cage without the loop
@@ -319,7 +352,7 @@ TEST(Repair, BeforeAnyNetTheCageComesFirstThenThePapersNetWhateverTheBudget) {
       EXPECT_FALSE(repair.judge(none, failed, *p, 0.1, 100));
       ASSERT_LE(++cages, 4);
     }
-    EXPECT_EQ(cages, std::min(budget, 4));
+    EXPECT_EQ(cages, std::min(budget, 3));  // no cage: none reached the cap on its loops
     ASSERT_TRUE(p.has_value());
     EXPECT_EQ(p->kind, Proposal::Kind::kPaper);
     EXPECT_EQ(p->first_stage(), Stage::kField);
@@ -337,6 +370,58 @@ TEST(Repair, BeforeAnyNetTheCageComesFirstThenThePapersNetWhateverTheBudget) {
     } else {
       EXPECT_FALSE(after.has_value());
     }
+  }
+}
+
+// A cage that holds at one tension but has no safe plan does not end the cage's starts where
+// two slings of this rope could carry the weight: the next start's cage is tried, and kept if
+// it plans better; where the rope is too weak whatever the net, the first cage that holds ends
+// them (decision 063).
+NetState holding_cage(bool safe_plan, double mass_kg) {
+  NetState s = failed_cage(2);
+  s.unwritable.clear();
+  s.tightened->stats.unsettled_knots.clear();
+  s.tightened->stats.holds_at_one_tension = true;
+  HoistResult h;
+  h.plan.valid = safe_plan;
+  h.plan.mass_kg = mass_kg;
+  h.plan.material.working_load_limit_n = 1000;
+  h.stats.feasible_pairs = 1;  // it holds: over the limit, with no edge to reinforce
+  h.plan.max_tension_n = safe_plan ? 500 : 2000;
+  s.hoist = h;
+  return s;
+}
+
+TEST(Repair, ACageThatHoldsWithoutASafePlanLetsTheNextStartTryWhereTheRopeCouldCarryTheWeight) {
+  const TriMesh sphere = make_shape("sphere");
+  const NetRepairScene scene{&sphere, Vec3::Zero(), Vec3::UnitZ()};
+  NetState none;
+  none.loops.loops.resize(2);
+  {  // 10 kg: two slings of a 1 kN rope carry it
+    NetRepair repair(scene, options(10));
+    const Proposal first = *repair.next(none);
+    ASSERT_EQ(first.kind, Proposal::Kind::kCage);
+    const NetState unlifted = holding_cage(false, 10);
+    ASSERT_TRUE(repair.judge(none, unlifted, first, 0.1, 100));
+    const std::optional<Proposal> second = repair.next(unlifted);
+    ASSERT_TRUE(second.has_value());
+    EXPECT_EQ(second->kind, Proposal::Kind::kCage);
+    EXPECT_NE(second->text, first.text);  // the next start, not the same cage again
+    EXPECT_FALSE(repair.judge(unlifted, unlifted, *second, 0.1, 100));  // no better: the first stands
+    const std::optional<Proposal> third = repair.next(unlifted);
+    ASSERT_TRUE(third.has_value());
+    EXPECT_EQ(third->kind, Proposal::Kind::kCage);
+    const NetState lifted = holding_cage(true, 10);
+    EXPECT_TRUE(repair.judge(unlifted, lifted, *third, 0.1, 100));  // a safe plan: kept, and the end
+    EXPECT_FALSE(repair.next(lifted).has_value());
+  }
+  {  // 1 t: each of two slings pulls over 5 kN, whatever the net
+    NetRepair repair(scene, options(10));
+    const Proposal first = *repair.next(none);
+    const NetState heavy = holding_cage(false, 1000);
+    ASSERT_TRUE(repair.judge(none, heavy, first, 0.1, 100));
+    const std::optional<Proposal> after = repair.next(heavy);
+    EXPECT_TRUE(!after.has_value() || after->kind != Proposal::Kind::kCage);
   }
 }
 

@@ -81,6 +81,8 @@ struct Proposal {
   bool replace_loops = false;         ///< kRemakeAround: add_loops instead of the key loops, not beside them
   std::vector<Polyline> cage_starts;  ///< kCage: the loops the cage starts from (round the whole object)
   int cage_max_loops = 0;             ///< kCage: at most this many loops in the cage (0: as many as fit)
+  int cage_uncaps = -1;               ///< kCage: the try it repeats without cage_max_loops (-1: none)
+  int cage_id = -1;                   ///< kCage: which of the cage's starts (its repeats keep it)
   std::vector<int> cage_left_out;     ///< kCage: starts whose loops may not enter
   std::vector<ClosedGeodesicResult> cage_settled;  ///< kCage: the starts already settled (a cage made again)
   std::string reason;                 ///< what is wrong with the current net
@@ -156,6 +158,8 @@ class NetRepair {
  private:
   void propose_reinforcement(const NetState& current, std::vector<std::string>* notes);
   bool slings_can_carry(const HoistPlan& plan, std::vector<std::string>* notes) const;
+  bool cage_search_goes_on(const NetState& kept) const;
+  void drop_uncapped(int cage_id);
   void propose_sections(const NetState& current);
   void propose_shortest(const NetState& current);
   void propose_cage(const NetState& current);
@@ -167,6 +171,7 @@ class NetRepair {
   NetRepairOptions options_;
   std::vector<Attempt> attempts_;
   std::deque<Proposal> queue_;          ///< the tries left for the current net's trouble
+  std::deque<Proposal> later_cages_;    ///< cage starts left once a cage held: after its reinforcement
   bool exhausted_ = false;              ///< nothing more to try on the current net
   bool work_budget_ended_ = false;
   int reinforce_step_ = 0;              ///< next point along the overloaded edges (0: midpoints)
