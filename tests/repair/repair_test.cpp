@@ -374,9 +374,9 @@ TEST(Repair, BeforeAnyNetTheCageComesFirstThenThePapersNetWhateverTheBudget) {
 }
 
 // A cage that holds at one tension but has no safe plan does not end the cage's starts where
-// two slings of this rope could carry the weight: the next start's cage is tried, and kept if
-// it plans better; where the rope is too weak whatever the net, the first cage that holds ends
-// them (decision 063).
+// two slings of this rope could carry the weight: once it is reinforced (here nothing is over
+// the limit to reinforce), the next start's cage is tried, and kept if it plans better; where
+// the rope is too weak whatever the net, the first cage that holds ends them (decision 063).
 NetState holding_cage(bool safe_plan, double mass_kg) {
   NetState s = failed_cage(2);
   s.unwritable.clear();
