@@ -478,21 +478,20 @@ TEST(HoistPlan, TheTopOverTheCentreOfGravityIsWhereThePlumbLineEnters) {
   EXPECT_FALSE(top_on_plumb_line(torus, hole, Vec3::UnitZ()).has_value());
 }
 
-TEST(HoistPlan, TheMugsWrittenNetHasAPlanThatHoldsWithItsKnotsBalanced) {
-  // The mug's slings lift the rope into V's whose pieces land on its rim; the rope goes on over
-  // the rim, and only the faces beyond can take the pull down it (add_stretch_contact in
-  // net_statics.cpp). That case was found on the mug's first (field) net, which is another one
-  // since its fallback loops are placed at the girth's waists (decision 061): on it no pair
-  // holds, with that contact or without, so it no longer tests the contact. The net the mug is
-  // written with is the cage the repair makes; its plan is judged here.
-  RunOptions opt;
-  opt.mass_kg = 100;
-  const RunResult r = hoisted("shape:mug", opt);
-  ASSERT_TRUE(r.hoist_stats.has_value());
-  EXPECT_GT(r.hoist_stats->feasible_pairs, 0);
-  EXPECT_LE(r.hoist_stats->max_knot_residual, 1e-6);
-  // Pairs that hold none safely are slid, within the budget of slides.
-  EXPECT_LE(r.hoist_stats->slid_pairs, HoistOptions{}.max_slid_pairs);
+// A round object's written net (the cage of its great circles, which pass over its top on both
+// sides of the plumb line) has pairs that hold, the knots balanced in the plan's statics, and the
+// pairs that hold none safely are slid within the budget of slides. (This was the mug's test; its
+// capped cage now offers no anchor pair, decision 062, which docs/benchmarks.md reports.)
+TEST(HoistPlan, ARoundObjectsWrittenNetHasAPlanThatHoldsWithItsKnotsBalanced) {
+  for (const char* input : {"shape:sphere", "shape:capsule"}) {
+    RunOptions opt;
+    opt.mass_kg = 100;
+    const RunResult r = hoisted(input, opt);
+    ASSERT_TRUE(r.hoist_stats.has_value()) << input;
+    EXPECT_GT(r.hoist_stats->feasible_pairs, 0) << input;
+    EXPECT_LE(r.hoist_stats->max_knot_residual, 1e-6) << input;
+    EXPECT_LE(r.hoist_stats->slid_pairs, HoistOptions{}.max_slid_pairs) << input;
+  }
 }
 
 TEST(HoistPlan, ThePlanDoesNotDependOnTheThreadCount) {
