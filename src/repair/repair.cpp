@@ -144,8 +144,7 @@ std::optional<Proposal> NetRepair::next(const NetState& current, std::vector<std
   }
   // The kept cage's plan is still not safe once reinforced: the other cage starts (decision 063).
   if (queue_.empty() && exhausted_ && !later_cages_.empty() && current.hoist && !current.hoist->plan.valid) {
-    queue_.swap(later_cages_);
-    later_cages_.clear();
+    queue_.swap(later_cages_);  // the queue was empty: so is later_cages_ now
   }
   if (queue_.empty()) return std::nullopt;
   if (options_.work_budget > 0 && work_spent() >= options_.work_budget) {  // a try is due, but no work is left
@@ -285,8 +284,9 @@ void NetRepair::propose_cage(const NetState& current) {
   // most three of the straightest loops that cross cleanly, as a parcel is tied with three
   // ribbons (the paper's simplicity, §3: every loop more is knots more, each a place the cage may
   // not settle, and a try of many loops costs most; decision 062). Where none of those holds,
-  // the principal sections once more with as many loops as cross cleanly: a ring needs a loop
-  // through its hole and round each side of it.
+  // the principal sections once more with as many loops as cross cleanly (a ring needs a loop
+  // through its hole and round each side of it), only where the cap cut the first start's cage
+  // short (drop_uncapped).
   struct Start {
     CageStarts which;
     int max_loops;
