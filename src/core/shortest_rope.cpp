@@ -193,6 +193,9 @@ bool exchange_up_to_meeting(const SurfaceDistance* distance, Polyline& a, Polyli
   return false;
 }
 
+// A press on the surface below this (of the spacing, in the Dirichlet pull's units) is rounding.
+constexpr double kLeastPress = 1e-9;
+
 ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyline& line, const ShortenOptions& opt) {
   ShortenReport report;
   line = resample_rope(distance, line, opt.spacing, opt.clearance);
@@ -231,9 +234,11 @@ ShortenReport shorten_between_fixed_ends(const SurfaceDistance& distance, Polyli
         diag[i] += kContactStiffness * n * n.transpose();
         const double push = -laplacian.dot(n);
         Vec3 sideways = laplacian + push * n;
-        // Friction takes up to μ·push of the sideways pull; a point it holds does not move.
+        // Friction takes up to μ·push of the sideways pull; a point it holds does not move. Only
+        // a point that presses on the surface is held: on a flat face a straight rope's press is
+        // rounding, and held there it could not follow its neighbours straight.
         const double excess = sideways.norm() - opt.friction * push;
-        if (excess <= 0) {
+        if (excess <= 0 && push > kLeastPress * opt.spacing) {
           diag[i] += kContactStiffness * (Eigen::Matrix3d::Identity() - n * n.transpose());
           sideways.setZero();
         } else {

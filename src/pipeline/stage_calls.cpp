@@ -284,9 +284,10 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
   return t;
 }
 
-int folded_cage_loop(const TriMesh& surface, double clearance, const CageResult& cage) {
+int folded_cage_loop(const TriMesh& surface, double clearance, double friction, const CageResult& cage) {
   TightenOptions to;
   to.rope_radius = clearance;
+  to.friction = friction;
   to.move_knots = false;
   const TightenResult shortened = tighten_net(surface, cage.graph, to);
   std::vector<int> folds(cage.loops.size(), 0);
@@ -332,7 +333,7 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   CageResult cage = cage_net(distance, starts, co, net.cage_settled);
   // A loop whose strand folds at a knot once the arcs are shortened between the knots slides
   // off there: the cage is grown again without it (decision 056), before any tightening.
-  for (int folded; !cage.graph.nodes.empty() && (folded = folded_cage_loop(intake.surface, co.geodesic.clearance, cage)) >= 0;) {
+  for (int folded; !cage.graph.nodes.empty() && (folded = folded_cage_loop(intake.surface, co.geodesic.clearance, options.friction, cage)) >= 0;) {
     if (progress)
       progress->note("cage loop " + std::to_string(folded) + " folds at a knot once shortened between its knots: left out");
     co.left_out.push_back(folded);

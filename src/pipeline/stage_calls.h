@@ -38,8 +38,10 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
 /// one path (ropes_lie_on_each_other, which refuses the tightened cage too). Its loop is then no
 /// closed geodesic between these knots. Of the loops folding at the most knots, the least
 /// straight as settled; −1 if none folds. A strand that only bends sharply is not blamed: round
-/// a thin part the surface takes the bend, and moving the knots may balance it.
-int folded_cage_loop(const TriMesh& surface, double clearance, const CageResult& cage);
+/// a thin part the surface takes the bend, and moving the knots may balance it. The strands are
+/// shortened as the tightening shortens them, held where friction `friction` (the rope on the
+/// object's μ, of which they get the verdict's share) holds them.
+int folded_cage_loop(const TriMesh& surface, double clearance, double friction, const CageResult& cage);
 /// The cage (network/cage_net.h) around the net's loops, as a selection of no curves; the
 /// loops as settled, those in the cage and each knot's two into `net`; a loop that folds at a
 /// knot (folded_cage_loop) is left out and the cage grown again. Throws NoNetError.

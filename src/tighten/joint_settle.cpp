@@ -18,6 +18,10 @@ constexpr double kContactStiffness = 1e4;
 constexpr double kPinStiffness = 1e8;
 // Rope points are resampled to the spacing, and held points let go, every this many kept steps.
 constexpr int kResampleEvery = 5;
+// A rope point pressing on the surface by less than this (of the tension) is not held by
+// friction: on a flat face a straight rope's press is rounding, and held it could not follow
+// its neighbours straight.
+constexpr double kLeastPress = 1e-9;
 // Points beside a knot held with it when its layout changes (they set the ropes' order there).
 constexpr int kPointsHeldBesideKnot = 3;
 
@@ -209,7 +213,10 @@ class JointSettler {
       c[i].normal = offset_normal(q, flat_.x[i]);
       const double push = -force[i].dot(c[i].normal);
       c[i].active = q.signed_distance <= opt_.clearance + band && push > 0;
-      if (static_cast<int>(i) < flat_.knots) c[i].held = knot_holds_(static_cast<int>(i));
+      if (static_cast<int>(i) < flat_.knots)
+        c[i].held = knot_holds_(static_cast<int>(i));
+      else if (c[i].active)
+        c[i].held = push > kLeastPress && (force[i] + push * c[i].normal).norm() <= opt_.rope_friction * push;
     }
     return c;
   }

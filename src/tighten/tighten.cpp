@@ -22,6 +22,9 @@ class KnotRelaxer {
       : dist_(distance), opt_(opt), net_(net), incident_(incident_halfedges(net)) {
     shorten_.clearance = opt.rope_radius;
     shorten_.spacing = spacing;
+    // A rope point stays where friction holds it, with the share of μ the verdict allows a
+    // knot (decision 064): a strand that is straight enough is not swung off it by shortening.
+    shorten_.friction = kOneTensionFrictionShare * opt.friction;
     knot_size_ = opt.knot_size > 0 ? opt.knot_size : kKnotSizeRadii * opt.rope_radius;
     min_edge_ = opt.min_edge_length > 0 ? opt.min_edge_length : knot_size_;
     contact_ = opt.rope_radius + 1e-3;
@@ -678,6 +681,7 @@ void settle_whole_net(const SurfaceDistance& dist, KnotRelaxer& relax, double sp
   jo.min_edge = relax.min_edge();
   jo.max_iterations = opt.joint_steps;
   jo.max_work = opt.max_work;
+  jo.rope_friction = kOneTensionFrictionShare * opt.friction;
   const auto layout_ok = [&relax](int k) { return relax.guarded_layout_kept(k); };
   const auto holds = [&](int k) {
     return one_tension_balance(relax.forces(k), kOneTensionFrictionShare * opt.friction).friction_held <=

@@ -33,6 +33,36 @@ TEST(ShortestRope, WrapsASphereAsAGreatCircleArcAtItsClearance) {
   for (const Vec3& p : line) EXPECT_GE(distance.query(p).signed_distance, opt.clearance - 1e-6);
 }
 
+// Half a circle of latitude between fixed ends bends sideways in the surface by tan(latitude) of
+// what it presses on it (κ_g / κ_n). Coulomb friction μ holds it where that is within μ
+// (tan 4° = 0.07 < 0.15) and lets it slide towards the great circle where it is not (tan 20°).
+TEST(ShortestRope, FrictionHoldsARopeWhoseSidewaysPullIsWithinMuOfItsPress) {
+  const TriMesh sphere = make_shape("sphere");
+  const TriMesh mesh = to_unit_frame(sphere, frame_of_box(bounding_box(sphere)));
+  const SurfaceDistance distance(mesh);
+  const auto shortened = [&](double latitude_deg, double friction) {
+    const double rho = 0.51, lat = latitude_deg * M_PI / 180;
+    Polyline line;
+    for (int i = 0; i <= 80; ++i) {
+      const double lon = M_PI * i / 80;
+      line.push_back(rho * Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)));
+    }
+    const double before = polyline_length(line);
+    ShortenOptions opt;
+    opt.clearance = 0.01;
+    opt.spacing = 0.01;
+    opt.friction = friction;
+    shorten_between_fixed_ends(distance, line, opt);
+    return polyline_length(line) / before;
+  };
+  // Without friction, the great-circle arc over the pole: (π − 2·lat) / (π cos lat) of the half circle.
+  const auto great_arc = [](double deg) { return (M_PI - 2 * deg * M_PI / 180) / (M_PI * std::cos(deg * M_PI / 180)); };
+  EXPECT_GT(shortened(4, 0.15), 0.995);
+  EXPECT_NEAR(shortened(4, 0), great_arc(4), 0.005);
+  EXPECT_LT(shortened(20, 0.15), 0.99);
+  EXPECT_NEAR(shortened(20, 0), great_arc(20), 0.01);
+}
+
 // A rope whose ends and start lie far out in the air is pulled onto the sphere over its top:
 // two tangents from the ends and the great-circle arc between them, at the clearance — points
 // that start far out reach the surface without passing into it.

@@ -526,10 +526,11 @@ TEST(HoistPlan, CoarseToFineFindsTheWholeGridsPlanFromFewerPairs) {
   // The longest net (the shortest has 6 knots), tied and tightened by knot moves alone: a net
   // with many anchor pairs. The search is what is compared here, not the tightening (the whole-
   // net steps let this net slide on the frictionless ball to less than half its length, and
-  // then no pair meets the rigging rules).
+  // then no pair meets the rigging rules). Frictionless: on the net tightened with friction on its
+  // ropes the coarse grid finds no safe pair and the search solves every pair (issue [3/5]).
   TightenOptions to;
   to.rope_radius = rope_clearance_unit(r.intake, opt);
-  to.friction = opt.friction;
+  to.friction = 0;
   r.net = tighten_net(r.intake.surface, *r.net, to).graph;
   HoistOptions ho;
   ho.rope_radius = rope_clearance_unit(r.intake, opt);

@@ -55,18 +55,21 @@ TEST(CageFold, ASmallCircleWhoseArcsSlideOntoTheEquatorIsTheLoopThatFolds) {
   const SurfaceDistance distance(mesh);
   const double r = 0.5 + kClearance;
   // The equator, a meridian, and a small circle 60° across (plane x = r/2) that crosses the
-  // equator at two knots 120° apart: each of its arcs between them, shortened, is the equator's.
+  // equator at two knots 120° apart: each of its arcs between them, shortened without friction,
+  // is the equator's. With friction (½ μ = 0.15 on the ropes) each stops where it bends sideways
+  // by no more than 0.15 of its press (8.5° off the equator at its middle): nothing folds.
   const std::vector<ClosedGeodesicResult> loops = {circle(Vec3::UnitZ(), 0, r, 0), circle(Vec3::UnitX(), 0, r, 0),
                                                    circle(Vec3::UnitX(), 0.5 * r, r, 0.3)};
   const CageResult cage = cage_of(distance, loops);
   ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
   ASSERT_EQ(cage.chosen, (std::vector<int>{0, 1, 2}));
   ASSERT_EQ(cage.graph.num_nodes(), 4);
-  EXPECT_EQ(folded_cage_loop(mesh, kClearance, cage), 2);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0, cage), 2);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0.3, cage), -1);
   // Without it, the two great circles keep their arcs: nothing folds.
   const CageResult without = cage_of(distance, {loops[0], loops[1]});
   ASSERT_EQ(without.graph.num_nodes(), 2);
-  EXPECT_EQ(folded_cage_loop(mesh, kClearance, without), -1);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0, without), -1);
 }
 
 TEST(CageFold, ThreeGreatCirclesHaveNoLoopThatFolds) {
@@ -76,7 +79,7 @@ TEST(CageFold, ThreeGreatCirclesHaveNoLoopThatFolds) {
   const CageResult cage = cage_of(distance, {circle(Vec3::UnitX(), 0, r, 0), circle(Vec3::UnitY(), 0, r, 0),
                                              circle(Vec3::UnitZ(), 0, r, 0)});
   ASSERT_EQ(cage.graph.num_nodes(), 6);
-  EXPECT_EQ(folded_cage_loop(mesh, kClearance, cage), -1);
+  EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0, cage), -1);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The whole net shortened at once (joint_settle.h): on a sphere, two great circles knotted where
-// they cross balance and stay (tighten_test.cpp: a neck loop carried to its waist by these steps
-// alone).
+// they cross balance and stay; a rope stays where friction holds it (tighten_test.cpp: a neck
+// loop carried down the neck by these steps alone until friction holds it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,6 +94,43 @@ TEST(JointSettle, TwoGreatCirclesKnottedAtTheirCrossingsStay) {
   EXPECT_NEAR(net.total_length(), before, 0.02 * before);
   EXPECT_LT(worst_imbalance(net), 0.05);
   for (const Vec3& k : net.nodes) EXPECT_NEAR(std::abs(k.z()), r, 0.02);
+}
+
+// One rope round the sphere along the circle of latitude `latitude` (radians), from a knot on
+// it back to the knot. The circle bends sideways in the surface by tan(latitude) of what it
+// presses on it (κ_g / κ_n), towards the pole, where it would shrink to the knot.
+RopeGraph latitude_loop(double latitude, double r) {
+  RopeGraph net;
+  const double z = r * std::sin(latitude), rho = r * std::cos(latitude);
+  net.nodes = {Vec3(rho, 0, z)};
+  RopeEdge e;
+  e.ends = {0, 0};
+  const int n = static_cast<int>(std::ceil(2 * M_PI * rho / 0.02));
+  for (int i = 0; i <= n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    e.polyline.push_back(Vec3(rho * std::cos(a), rho * std::sin(a), z));
+  }
+  net.edges.push_back(e);
+  return net;
+}
+
+// Coulomb friction on the rope points: a rope stays where its sideways pull is within μ of its
+// press on the surface (tan 4° = 0.07 < μ = 0.15) and slides where it is not (tan 20° = 0.36),
+// as it does without friction.
+TEST(JointSettle, AHeldKnotsRopeStaysWhereFrictionHoldsItAndSlidesWhereItCannot) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double r = 0.5 + kClearance;
+  const auto settled_length = [&](double latitude_deg, double friction) {
+    RopeGraph net = latitude_loop(latitude_deg * M_PI / 180, r);
+    JointSettleOptions o = options();
+    o.rope_friction = friction;
+    settle_net_jointly(distance, net, o, [](int) { return true; }, [](int) { return true; }, [] { return false; });
+    return net.total_length() / latitude_loop(latitude_deg * M_PI / 180, r).total_length();
+  };
+  EXPECT_GT(settled_length(4, 0.15), 0.98);
+  EXPECT_LT(settled_length(4, 0), 0.9);
+  EXPECT_LT(settled_length(20, 0.15), 0.9);
 }
 
 }  // namespace

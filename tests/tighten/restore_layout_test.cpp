@@ -29,11 +29,8 @@ TEST(RestoreLayout, AKnotWhoseRopesLeaveOutOfOrderIsMovedTillTheyKeepIt) {
   RopeGraph g;
   g.nodes = {Vec3(0, 0, r), Vec3(0.5, 0, r), Vec3(0, 0.5, r), Vec3(-0.5, 0, r), Vec3(-0.1, 0.012, r)};
   for (int i = 1; i <= 3; ++i) g.edges.push_back({{0, i}, {g.nodes[0], g.nodes[i]}, EdgeKind::kAssistant});
-  // The rope to D is drawn leaving south-west, then round the far side of C's knot to D.
-  g.edges.push_back({{0, 4},
-                     {g.nodes[0], Vec3(-0.1, -0.05, r), Vec3(-0.55, -0.05, r), Vec3(-0.55, 0.05, r),
-                      Vec3(-0.1, 0.05, r), g.nodes[4]},
-                     EdgeKind::kAssistant});
+  // The rope to D is drawn leaving south-west, then bending round to D.
+  g.edges.push_back({{0, 4}, {g.nodes[0], Vec3(-0.03, -0.02, r), Vec3(-0.07, -0.01, r), g.nodes[4]}, EdgeKind::kAssistant});
   g.rotation.resize(5);
   g.rotation[0] = {HalfEdgeRef{0, 0}, HalfEdgeRef{1, 0}, HalfEdgeRef{2, 0}, HalfEdgeRef{3, 0}};
   for (int i = 1; i <= 4; ++i) g.rotation[i].fill(HalfEdgeRef{i - 1, 1});  // one rope each: not judged

@@ -215,6 +215,7 @@ TEST(Tighten, ALoopRoundANeckMovesToItsNarrowestSection) {
   EXPECT_LE(t.stats.length_after, t.stats.length_before);
   double neck = 0;
   for (int k = 0; k < 4; ++k) {
+    std::printf("knot %d z %.4f\n", k, t.graph.nodes[k].z());
     EXPECT_NEAR(t.graph.nodes[k].z(), 0.5, 0.02) << "knot " << k;
     for (const Vec3& p : t.graph.edges[3 * k].polyline) EXPECT_NEAR(p.z(), 0.5, 0.02);
     neck += polyline_length(t.graph.edges[3 * k].polyline);
@@ -259,12 +260,14 @@ TEST(Tighten, AWorkBudgetEndsTheMovesWhereItIsSpent) {
   EXPECT_EQ(short_of_work[0].graph.nodes, short_of_work[1].graph.nodes);  // deterministic
 }
 
-TEST(Tighten, TheWholeNetStepsAloneCarryANeckLoopToItsWaist) {
+TEST(Tighten, TheWholeNetStepsAloneCarryANeckLoopDownTillFrictionHoldsIt) {
   // As above, with no knot moves: every rope point and knot moved at once (joint_settle.h), a
-  // knot staying where friction holds it (the baskets' poles, on their caps, would slide off
-  // without it: the net's length has a saddle there, not a minimum).
+  // knot or a rope point staying where friction holds it (the baskets' poles, on their caps,
+  // would slide off without it: the net's length has a saddle there, not a minimum). The neck
+  // loop slides down the neck towards the waist until friction (½ μ) holds it on the slope.
   const TriMesh mesh = hourglass();
-  const RopeGraph net = hourglass_baskets(0.65, 0.006);
+  const double z0 = 0.65;
+  const RopeGraph net = hourglass_baskets(z0, 0.006);
   TightenOptions opt;
   opt.friction = 0.3;
   opt.tension_ratio = 1;
@@ -278,12 +281,12 @@ TEST(Tighten, TheWholeNetStepsAloneCarryANeckLoopToItsWaist) {
   EXPECT_LE(t.stats.length_after, t.stats.length_before);
   double neck = 0;
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(t.graph.nodes[k].z(), 0.5, 0.02) << "knot " << k;
+    EXPECT_LT(t.graph.nodes[k].z(), z0 - 0.01) << "knot " << k;
+    EXPECT_GT(t.graph.nodes[k].z(), 0.48) << "knot " << k;
     neck += polyline_length(t.graph.edges[3 * k].polyline);
   }
-  const double waist = 2 * M_PI * (0.2 + opt.rope_radius);
-  EXPECT_GE(neck, waist - 0.01);
-  EXPECT_LE(neck, waist + 0.04);
+  EXPECT_GE(neck, 2 * M_PI * (0.2 + opt.rope_radius) - 0.01);  // not through the waist
+  EXPECT_LT(neck, 2 * M_PI * (hourglass_radius(z0) + opt.rope_radius));
   expect_clear_of_the_object(mesh, t.graph, opt.rope_radius);
 }
 

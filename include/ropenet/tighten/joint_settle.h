@@ -19,6 +19,9 @@ struct JointSettleOptions {
   int max_iterations = 100;  ///< Newton steps of the whole net (the work budget)
   long long max_work = 0;    ///< and surface queries (core/work_meter.h); 0: steps alone
   double move_tol = 1e-6;    ///< converged when no point moves more than this
+  /// Coulomb friction on the rope points in contact: one whose sideways pull is at most this
+  /// times its pull into the surface stays for the step. 0: the ropes are frictionless.
+  double rope_friction = 0;
 };
 
 struct JointSettleReport {
@@ -36,8 +39,9 @@ struct JointSettleReport {
 /// energy, carries no point or segment through the object, shrinks no edge below `min_edge`
 /// and leaves `layout_ok(k)` true at every knot. Points that break one of these are held still
 /// and the step solved again. A knot that `knot_holds` (friction keeps it where its ropes pull)
-/// stays for the step: the net slides as a net pulled tight does, until friction holds it. The
-/// ropes between knots are frictionless. Stops when `settled()` holds, no point moves, or the budget ends.
+/// stays for the step: the net slides as a net pulled tight does, until friction holds it; so
+/// does a rope point in contact that `rope_friction` holds. Stops when `settled()` holds, no
+/// point moves, or the budget ends.
 JointSettleReport settle_net_jointly(const SurfaceDistance& distance, RopeGraph& net, const JointSettleOptions& options,
                                      const std::function<bool(int knot)>& layout_ok,
                                      const std::function<bool(int knot)>& knot_holds,

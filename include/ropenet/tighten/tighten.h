@@ -1,6 +1,7 @@
-// Tightening (paper §5.1, Algorithm 1). Each edge becomes the shortest rope between its knots
-// that keeps the centre line at least the rope's radius outside the object — on the (offset)
-// surface where it wraps, straight where it spans a hollow — by projected Newton steps on a
+// Tightening (paper §5.1, Algorithm 1). Each edge is shortened between its knots, its centre
+// line kept at least the rope's radius outside the object — on the (offset) surface where it
+// wraps, straight where it spans a hollow — until friction holds each point (½ μ, the share the
+// verdict allows a knot: decision 064), by projected Newton steps on a
 // block-tridiagonal system (core/shortest_rope) instead of the paper's heat-method paths
 // through a tetrahedral mesh. Optionally (joint_steps) the whole net is then shortened at once,
 // rope points and knots together (joint_settle.h), until friction holds its knots at one
@@ -14,8 +15,9 @@
 // on convex parts (a net over a ball or a cap slides off as its length goes down), so a tied
 // net is asked for instead: each rope at a knot may carry its own tension, none below
 // `tension_ratio` of the largest (ratio 1 is the paper's condition, and the figures report it
-// too). Knots have Coulomb friction μ with the object over their own size; the rope between
-// knots is frictionless, so edges are true shortest paths.
+// too). Knots have Coulomb friction μ with the object over their own size; a rope point has
+// it where it presses on the object, so an edge is a shortest path only where friction does
+// not hold it short of one (in the air and on flat parts it is straight).
 #pragma once
 
 #include <string>
@@ -29,7 +31,7 @@ namespace ropenet {
 struct TightenOptions {
   double rope_radius = 0.005;  ///< centre line's clearance from the surface (unit frame)
   double spacing = 0;          ///< rope points this far apart; 0 = the mesh's mean edge length
-  double friction = 0.3;       ///< Coulomb μ between knot and object (nylon on stone ≈ 0.3–0.5)
+  double friction = 0.3;       ///< Coulomb μ between rope and object (nylon on stone ≈ 0.3–0.5)
   /// A knot is not a point: it presses on the surface over about its own size, so its
   /// balance is judged with the ropes' directions at this arc length from it (unit frame;
   /// 0 = 6 rope radii, a twisted knot's size).
