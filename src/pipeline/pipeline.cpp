@@ -145,11 +145,14 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
     NetState tried = proposed(net, *p, intake, options, &quiet);
     const long node_limit =
         p->kind == Proposal::Kind::kRemakeAround || p->kind == Proposal::Kind::kCage ? options.reinforcement_node_limit : options.selection_node_limit;
-    // A try may spend what is left of the work budget (at least one query: 0 means no bound).
-    // The paper's net is bounded as a run's first net is, by its step counts alone.
-    const long long work_left = options.repair_work_budget > 0 && p->kind != Proposal::Kind::kPaper
-                                    ? std::max(1LL, options.repair_work_budget - repair.work_spent())
-                                    : 0;
+    // A try may spend its share of what is left of the work budget: an equal part with the
+    // tries queued behind it, so one that does not settle cannot starve them (decision 064);
+    // what it leaves passes on. At least one query: 0 means no bound. The paper's net is
+    // bounded as a run's first net is, by its step counts alone.
+    const long long work_left =
+        options.repair_work_budget > 0 && p->kind != Proposal::Kind::kPaper
+            ? std::max(1LL, (options.repair_work_budget - repair.work_spent()) / (1 + repair.tries_queued()))
+            : 0;
     if (tried.failure.empty())
       make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr, work_left);
     if (repair.judge(net, tried, *p, seconds_since(try_start), surface_queries_made() - work_before))
