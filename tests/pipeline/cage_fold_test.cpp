@@ -56,8 +56,8 @@ TEST(CageFold, ASmallCircleWhoseArcsSlideOntoTheEquatorIsTheLoopThatFolds) {
   const double r = 0.5 + kClearance;
   // The equator, a meridian, and a small circle 60° across (plane x = r/2) that crosses the
   // equator at two knots 120° apart: each of its arcs between them, shortened without friction,
-  // is the equator's. With friction (½ μ = 0.15 on the ropes) each stops where it bends sideways
-  // by no more than 0.15 of its press (8.5° off the equator at its middle): nothing folds.
+  // is the equator's. With friction (½ μ = 0.15 on the ropes) each stops short of it, where it
+  // bends sideways by no more than 0.15 of its press: nothing folds.
   const std::vector<ClosedGeodesicResult> loops = {circle(Vec3::UnitZ(), 0, r, 0), circle(Vec3::UnitX(), 0, r, 0),
                                                    circle(Vec3::UnitX(), 0.5 * r, r, 0.3)};
   const CageResult cage = cage_of(distance, loops);
