@@ -85,19 +85,16 @@ class LastFacts : public Progress {
   std::map<std::string, double> numbers;
 };
 
-// The teapot at 100 kg: its net holds at one tension, but no anchor pair holds it; a round of
-// reinforcement (a loop over the top) is tried (the run times it), and where the reinforced
-// net's plan is no better the net before it is kept — and the facts the log ends with are that
-// net's. The repair's work is not bounded here: the teapot's cage that holds comes after more
-// than the default work budget (decision 059), and this test is about the reinforcement after it.
+// The bunny at 100 kg: its net holds at one tension, but its plan is not safe; rounds of
+// reinforcement are tried (the run times them), and where the reinforced net's plan is no
+// better the net before it is kept — and the facts the log ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   RunOptions opt;
   opt.mass_kg = 100;
   opt.stop_after = Stage::kHoist;
-  opt.repair_work_budget = 0;
   LastFacts facts;
-  const std::string teapot = testing::mesh_path("teapot.obj");
-  const RunResult r = run_pipeline(load_input(teapot), teapot, opt, &facts);
+  const std::string bunny = testing::mesh_path("bunny.off");
+  const RunResult r = run_pipeline(load_input(bunny), bunny, opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
   ASSERT_LT(least_sling_tension(*r.hoist, M_PI / 3), r.hoist->material.working_load_limit_n);
