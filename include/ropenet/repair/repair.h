@@ -148,9 +148,9 @@ class NetRepair {
              long long work = 0);
 
   const std::vector<Attempt>& attempts() const { return attempts_; }
-  /// Budget left (tries; the paper's net is not a repair try).
   /// The tries queued behind the one just proposed.
   int tries_queued() const { return static_cast<int>(queue_.size()); }
+  /// Budget left (tries; the paper's net is not a repair try).
   int tries_left() const { return options_.budget - (static_cast<int>(attempts_.size()) - paper_tries_); }
   /// Surface queries the repair tries have made so far (the paper's net's not counted).
   long long work_spent() const;
