@@ -32,27 +32,50 @@ double timed(Stage stage, Progress* progress, Body&& body) {
 
 bool runs(Stage stage, const RunOptions& options) { return static_cast<int>(stage) <= static_cast<int>(options.stop_after); }
 
+bool same_loops(const std::vector<KeyLoop>& a, const std::vector<KeyLoop>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].curve.points != b[i].curve.points) return false;
+  return true;
+}
+
 // The net-making stages from `from` on (cross field, curves, selection, tightening, hoist),
 // up to stop-after, into `net`. A stage that cannot make its part (NoNetError) or a tightened
 // net that may not be written ends it. `stages` (null in repair tries) is told of each stage.
 // `tighten_work`: surface queries the tightening may make (0: no bound but its step counts).
+// `memo` (null outside the repair): what the run's cage tries share (stage_calls.h).
 void make_net(NetState& net, Stage from, long node_limit, const IntakeResult& intake, const RunOptions& options,
-              Progress* progress, Progress* stages, long long tighten_work = 0) {
+              Progress* progress, Progress* stages, long long tighten_work = 0, CageMemo* memo = nullptr) {
   const auto stage = [&](Stage s, auto&& body) {
     if (static_cast<int>(s) < static_cast<int>(from) || !runs(s, options)) return;
     net.stage_seconds.emplace_back(s, timed(s, stages, body));
   };
+  // Every cage try is made around the same sections: their field and curves are made once.
+  const bool field_known = memo && net.cage && memo->field && same_loops(memo->field_loops, net.loops.loops);
   try {
-    stage(Stage::kField, [&] { net.field = call_cross_field(intake, net.loops.loops, progress); });
-    stage(Stage::kCurves, [&] { net.curves = call_assistant_curves(intake, net.loops.loops, net.field, options, progress); });
+    stage(Stage::kField, [&] {
+      net.field = field_known ? *memo->field : call_cross_field(intake, net.loops.loops, progress);
+    });
+    stage(Stage::kCurves, [&] {
+      net.curves = field_known ? memo->curves : call_assistant_curves(intake, net.loops.loops, net.field, options, progress);
+    });
+    if (memo && net.cage && !field_known && runs(Stage::kCurves, options) && static_cast<int>(from) <= static_cast<int>(Stage::kField)) {
+      memo->field_loops = net.loops.loops;
+      memo->field = net.field;
+      memo->curves = net.curves;
+    }
     stage(Stage::kSelect, [&] {
-      net.selection = net.cage ? call_cage(intake, net, options, progress)
+      net.selection = net.cage ? call_cage(intake, net, options, progress, memo)
                                : call_selection(intake, net, node_limit, options, progress);
     });
     stage(Stage::kTighten, [&] {
       net.tightened =
           call_tightening(intake, net.selection->graph, options, progress, net.unwritable, net.cage, tighten_work);
     });
+    // A cage tightened to the end of its steps is not tightened again (one cut short by the
+    // work budget may settle with more).
+    if (memo && net.cage && net.tightened && !net.tightened->stats.work_ended)
+      memo->tightened.push_back(net.selection->graph);
     if (!net.unwritable.empty()) return;
     stage(Stage::kHoist, [&] { net.hoist = call_hoist(intake, net.tightened->graph, options, progress); });
   } catch (const NoNetError& e) {
@@ -133,6 +156,7 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
                        kKnotSizeRadii * rope_clearance_unit(intake, options)};
   NetRepair repair(scene, repair_options(intake, options));
   NotesOnly quiet(progress);
+  CageMemo memo;
   const auto start = Clock::now();
   std::vector<std::string> notes;
   while (std::optional<Proposal> p = repair.next(net, &notes)) {
@@ -154,7 +178,7 @@ std::vector<Attempt> repaired(NetState& net, const IntakeResult& intake, const R
             ? std::max(1LL, (options.repair_work_budget - repair.work_spent()) / (1 + repair.tries_queued()))
             : 0;
     if (tried.failure.empty())
-      make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr, work_left);
+      make_net(tried, p->first_stage(), node_limit, intake, options, &quiet, nullptr, work_left, &memo);
     if (repair.judge(net, tried, *p, seconds_since(try_start), surface_queries_made() - work_before))
       net = std::move(tried);
     const Attempt& done = repair.attempts().back();

@@ -309,7 +309,40 @@ int folded_cage_loop(const TriMesh& surface, double clearance, double friction, 
   return worst;
 }
 
-SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress) {
+bool same_cage(const RopeGraph& a, const RopeGraph& b, double tol) {
+  if (a.num_nodes() != b.num_nodes() || a.num_edges() != b.num_edges()) return false;
+  std::vector<int> match(a.num_nodes(), -1);  // a's knot -> b's
+  std::vector<char> taken(b.num_nodes(), 0);
+  for (int i = 0; i < a.num_nodes(); ++i) {
+    for (int j = 0; j < b.num_nodes() && match[i] < 0; ++j)
+      if (!taken[j] && (a.nodes[i] - b.nodes[j]).norm() <= tol) match[i] = j;
+    if (match[i] < 0) return false;
+    taken[match[i]] = 1;
+  }
+  const auto along = [&](const Polyline& from, const Polyline& to) {
+    for (const Vec3& p : from)
+      if (squared_distance_to_polyline(p, to) > tol * tol) return false;
+    return true;
+  };
+  std::vector<char> used(b.num_edges(), 0);
+  for (const RopeEdge& e : a.edges) {
+    bool found = false;
+    for (int f = 0; f < b.num_edges() && !found; ++f) {
+      const RopeEdge& g = b.edges[f];
+      const bool ends = (g.ends[0] == match[e.ends[0]] && g.ends[1] == match[e.ends[1]]) ||
+                        (g.ends[1] == match[e.ends[0]] && g.ends[0] == match[e.ends[1]]);
+      if (!used[f] && ends && along(e.polyline, g.polyline) && along(g.polyline, e.polyline)) {
+        used[f] = 1;
+        found = true;
+      }
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
+SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress,
+                       CageMemo* memo) {
   CageOptions co;
   co.geodesic.clearance = rope_clearance_unit(intake, options);
   co.geodesic.spacing = mean_edge_length(intake.surface);
@@ -330,7 +363,19 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
   co.offers_slings = [&](const RopeGraph& loops) {
     return offers_anchor_pair(loops, distance.tree(), intake.center_of_gravity, intake.up, top, heights, rules);
   };
-  CageResult cage = cage_net(distance, starts, co, net.cage_settled);
+  // Each start as settled: the proposal's own first, then the memo's, else settled now.
+  std::vector<ClosedGeodesicResult> settled = net.cage_settled;
+  for (size_t s = settled.size(); memo && s < starts.size(); ++s) {
+    const auto known = std::find_if(memo->settled.begin(), memo->settled.end(),
+                                    [&](const auto& m) { return m.first == starts[s]; });
+    if (known != memo->settled.end()) {
+      settled.push_back(known->second);
+      continue;
+    }
+    settled.push_back(closed_geodesic_near(distance, starts[s], co.geodesic));
+    memo->settled.emplace_back(starts[s], settled.back());
+  }
+  CageResult cage = cage_net(distance, starts, co, settled);
   // A loop whose strand folds at a knot once the arcs are shortened between the knots slides
   // off there: the cage is grown again without it (decision 056), before any tightening.
   for (int folded; !cage.graph.nodes.empty() && (folded = folded_cage_loop(intake.surface, co.geodesic.clearance, options.friction, cage)) >= 0;) {
@@ -350,6 +395,11 @@ SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptio
                      std::to_string(cage.loops[l].max_pull).substr(0, 6) + ", length " +
                      std::to_string(cage.loops[l].length).substr(0, 6) + ")");
   if (cage.graph.nodes.empty()) throw NoNetError("no cage of loops: " + cage.why_not);
+  if (memo)
+    for (const RopeGraph& known : memo->tightened)
+      if (same_cage(cage.graph, known, 0.5 * co.knot_size))
+        throw NoNetError("the same cage as an earlier try (" + std::to_string(cage.graph.num_nodes()) +
+                         " knots), not tightened again");
   SelectResult sel;
   sel.graph = cage.graph;
   sel.active_loops.assign(net.loops.loops.size(), 1);

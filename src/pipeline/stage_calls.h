@@ -2,7 +2,10 @@
 // told to the progress log. Plain functions of their inputs; none keeps state.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ropenet/assembly/instructions.h"
 #include "ropenet/core/params.h"
@@ -42,10 +45,27 @@ TightenResult call_tightening(const IntakeResult& intake, const RopeGraph& net, 
 /// shortened as the tightening shortens them, held where friction `friction` (the rope on the
 /// object's μ, of which they get the verdict's share) holds them.
 int folded_cage_loop(const TriMesh& surface, double clearance, double friction, const CageResult& cage);
+/// What a run's cage tries share (docs/decisions/065-cage-tries-share-their-work.md): each
+/// start as settled (a start depends on the object alone, so a later try's same start settles
+/// the same), the cross field and curves of the sections they are all made around, and the
+/// cages already tightened. A try whose cage is one of those is not tightened again.
+struct CageMemo {
+  std::vector<std::pair<Polyline, ClosedGeodesicResult>> settled;  ///< start -> as settled
+  std::vector<KeyLoop> field_loops;  ///< the loops `field` and `curves` were made around
+  std::optional<CrossField> field;
+  TraceResult curves;
+  std::vector<RopeGraph> tightened;  ///< cages as made (untightened) whose tightening ran to its end
+};
+/// Whether two cages as made are the same net: the same knots (within `tol`) joined by the same
+/// edges along the same paths (every point of each within `tol` of its match).
+bool same_cage(const RopeGraph& a, const RopeGraph& b, double tol);
 /// The cage (network/cage_net.h) around the net's loops, as a selection of no curves; the
 /// loops as settled, those in the cage and each knot's two into `net`; a loop that folds at a
-/// knot (folded_cage_loop) is left out and the cage grown again. Throws NoNetError.
-SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress);
+/// knot (folded_cage_loop) is left out and the cage grown again. Starts `memo` has settled are
+/// not settled again, and a cage `memo` has tightened is not made again (NoNetError). Throws
+/// NoNetError.
+SelectResult call_cage(const IntakeResult& intake, NetState& net, const RunOptions& options, Progress* progress,
+                       CageMemo* memo = nullptr);
 HoistResult call_hoist(const IntakeResult& intake, const RopeGraph& net, const RunOptions& options, Progress* progress);
 /// The rope's circuit (paper §5.3) into `net`, from the highest knot, and the guide.
 AssemblyGuide call_assembly(const IntakeResult& intake, RopeGraph& net, const RunOptions& options, Progress* progress);
