@@ -8,7 +8,10 @@
 #include "support/test_support.h"
 
 #include "pipeline/stage_calls.h"
+#include "ropenet/core/errors.h"
 #include "ropenet/core/frame.h"
+#include "ropenet/loops/key_loops.h"
+#include "ropenet/pipeline.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/network/cage_net.h"
 
@@ -80,6 +83,58 @@ TEST(CageFold, ThreeGreatCirclesHaveNoLoopThatFolds) {
                                              circle(Vec3::UnitZ(), 0, r, 0)});
   ASSERT_EQ(cage.graph.num_nodes(), 6);
   EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0, cage), -1);
+}
+
+// Two cages as made are the same where their knots and rope paths match within the tolerance.
+TEST(CageMemo, TheSameCageIsTheOneWhoseKnotsAndPathsMatchWithinTheTolerance) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double r = 0.5 + kClearance;
+  const CageResult three = cage_of(distance, {circle(Vec3::UnitX(), 0, r, 0), circle(Vec3::UnitY(), 0, r, 0),
+                                              circle(Vec3::UnitZ(), 0, r, 0)});
+  ASSERT_EQ(three.graph.num_nodes(), 6);
+  EXPECT_TRUE(same_cage(three.graph, three.graph, 1e-9));
+  RopeGraph moved = three.graph;
+  for (Vec3& p : moved.nodes) p += Vec3(0.004, 0, 0);
+  for (RopeEdge& e : moved.edges)
+    for (Vec3& p : e.polyline) p += Vec3(0.004, 0, 0);
+  EXPECT_TRUE(same_cage(three.graph, moved, 0.005));
+  EXPECT_FALSE(same_cage(three.graph, moved, 0.003));
+  // The same knots, but one rope between two of them runs another way round.
+  RopeGraph rerouted = three.graph;
+  for (Vec3& p : rerouted.edges[0].polyline)
+    if (p != rerouted.edges[0].polyline.front() && p != rerouted.edges[0].polyline.back()) p *= 1.2;
+  EXPECT_FALSE(same_cage(three.graph, rerouted, 0.005));
+  const CageResult two = cage_of(distance, {circle(Vec3::UnitX(), 0, r, 0), circle(Vec3::UnitY(), 0, r, 0)});
+  EXPECT_FALSE(same_cage(three.graph, two.graph, 0.005));
+}
+
+// A run's cage tries share their work: a start settled once is not settled again, and a cage
+// already tightened is not made again.
+TEST(CageMemo, ACageTriedOnceIsNotMadeAgainAndItsStartsAreNotSettledAgain) {
+  RunOptions opt;
+  opt.stop_after = Stage::kIntake;
+  opt.target_faces = 2000;
+  const RunResult run = run_pipeline(load_input("shape:sphere"), "shape:sphere", opt);
+  NetState net;
+  net.cage = true;
+  net.cage_starts = cage_loop_starts(run.intake.surface, CageStarts::kPrincipalSections);
+  ASSERT_GE(net.cage_starts.size(), 2u);
+  CageMemo memo;
+  NetState first = net;
+  const SelectResult made = call_cage(run.intake, first, opt, nullptr, &memo);
+  ASSERT_GT(made.graph.num_nodes(), 0);
+  EXPECT_EQ(memo.settled.size(), net.cage_starts.size());
+  // Taken from the memo, the starts are the ones it settled: mark one and see it come back.
+  memo.settled[0].second.max_pull = 0.123;
+  NetState again = net;
+  const SelectResult remade = call_cage(run.intake, again, opt, nullptr, &memo);
+  EXPECT_EQ(memo.settled.size(), net.cage_starts.size());
+  EXPECT_EQ(again.cage_settled[0].max_pull, 0.123);
+  EXPECT_TRUE(same_cage(made.graph, remade.graph, 1e-12));
+  memo.tightened.push_back(made.graph);
+  NetState third = net;
+  EXPECT_THROW(call_cage(run.intake, third, opt, nullptr, &memo), NoNetError);
 }
 
 }  // namespace
