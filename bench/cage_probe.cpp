@@ -1,7 +1,8 @@
 // Diagnostic: settles every cage start of a model as a closed geodesic and prints each (settled,
 // pull, length, steps, time); with CAGE=1, the cage made of them, shortened between its knots and
 // then tightened at one tension, with each knot's residuals, height over the surface and pull.
-// `[STARTS=0|1|2] [ONLY=start] [CAGE=1] build/bench/cage_probe MESH [max_steps]`
+// `[STARTS=0|1|2] [LIFT=1] [MAXLOOPS=n] [ONLY=start] [CAGE=1] build/bench/cage_probe MESH [max_steps]`
+// LIFT: with the loops in vertical planes through the plumb line; MAXLOOPS: at most n in the cage.
 // STARTS: the principal sections, their hulls, or the 13 planes (default).
 #include <chrono>
 #include <cstdio>
@@ -31,7 +32,11 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const CageStarts which =
       std::getenv("STARTS") ? static_cast<CageStarts>(std::atoi(std::getenv("STARTS"))) : CageStarts::kThirteenPlanes;
-  const std::vector<Polyline> starts = cage_loop_starts(r.intake.surface, which);
+  std::vector<Polyline> starts = cage_loop_starts(r.intake.surface, which);
+  if (std::getenv("LIFT")) {  // and the loops in vertical planes through the plumb line, as the repair adds
+    const std::vector<Polyline> lifting = lifting_loop_starts(r.intake.surface, r.intake.center_of_gravity, r.intake.up, which);
+    starts.insert(starts.end(), lifting.begin(), lifting.end());
+  }
   std::printf("%zu starts in %.2f s\n", starts.size(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const int only = std::getenv("ONLY") ? std::atoi(std::getenv("ONLY")) : -1;
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
     CageOptions co;
     co.geodesic = g;
     co.knot_size = kKnotSizeRadii * g.clearance;
+    if (std::getenv("MAXLOOPS")) co.max_loops = std::atoi(std::getenv("MAXLOOPS"));
     const CageResult cage = cage_net(dist, starts, co);
     std::printf("cage: %d knots, loops", cage.graph.num_nodes());
     for (int l : cage.chosen) std::printf(" %d", l);

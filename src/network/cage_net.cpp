@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "ropenet/core/knot_geometry.h"
 #include "ropenet/core/shortest_rope.h"
@@ -183,17 +184,27 @@ CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>
     if (it == lifting.end()) it = lifting.emplace(loops, options.offers_slings(loops_as_net(out.loops, loops))).first;
     return it->second;
   };
+  // A set of loops is a cage only where they cross at two places or more (a seed whose one
+  // joined loop crosses it once in its window — the other crossing in the air — is not).
+  const auto is_cage = [&](const std::vector<int>& loops) {
+    size_t crossings = 0;
+    for (size_t i = 0; i < loops.size(); ++i)
+      for (size_t j = i + 1; j < loops.size(); ++j) crossings += pair_of(loops[i], loops[j]).crossings.size();
+    return crossings >= 2;
+  };
   std::vector<int> chosen;
-  bool chosen_lifts = false;
+  bool chosen_lifts = false, chosen_cage = false;
   const int largest = std::min(options.max_loops, static_cast<int>(admitted.size()));
   for (int seed : admitted) {
     std::vector<int> grown = grow(seed);
     const bool lifts = offers_slings(grown);
-    if (lifts > chosen_lifts || (lifts == chosen_lifts && grown.size() > chosen.size())) {
+    const bool cage = is_cage(grown);
+    if (std::make_tuple(cage, lifts, grown.size()) > std::make_tuple(chosen_cage, chosen_lifts, chosen.size())) {
       chosen = std::move(grown);
       chosen_lifts = lifts;
+      chosen_cage = cage;
     }
-    if (static_cast<int>(chosen.size()) >= largest && (chosen_lifts || !options.offers_slings)) break;
+    if (static_cast<int>(chosen.size()) >= largest && chosen_cage && (chosen_lifts || !options.offers_slings)) break;
   }
   if (chosen.size() < 2) chosen.clear();
   out.offers_slings = chosen_lifts;

@@ -111,6 +111,35 @@ TEST(CageNet, ALoopThatCrossesNoOtherIsLeftOut) {
   EXPECT_EQ(cage.graph.num_edges(), 4);
 }
 
+// The straightest pair, whose loops cross once on the surface (at their other crossing one
+// rope passes over the other in the air), is no cage; a pair that crosses twice is chosen.
+TEST(CageNet, APairThatCrossesOnceDoesNotKeepOutAPairThatCrossesTwice) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const auto settled = [](Polyline loop, double pull) {
+    ClosedGeodesicResult c;
+    loop.push_back(loop.front());
+    c.loop = std::move(loop);
+    c.max_pull = pull;
+    c.length = polyline_length(c.loop);
+    return c;
+  };
+  Polyline over = loop_about(Vec3::UnitX(), 0);  // through (0, ±0.5, 0), where it crosses the equator
+  for (Vec3& p : over)
+    if (p.y() < -0.4) p *= 1.3;  // lifted 0.15 off the sphere round (0, −0.5, 0)
+  const std::vector<ClosedGeodesicResult> loops = {settled(loop_about(Vec3::UnitZ(), 0), 0.001), settled(over, 0.002),
+                                                   settled(loop_about(Vec3::UnitY(), 0), 0.003)};
+  std::vector<Polyline> starts;
+  for (const ClosedGeodesicResult& l : loops) starts.push_back(l.loop);
+  CageOptions o = cage_options();
+  o.max_loops = 2;
+  const CageResult cage = cage_net(distance, starts, o, loops);
+  ASSERT_FALSE(cage.graph.nodes.empty()) << cage.why_not;
+  EXPECT_EQ(cage.chosen, (std::vector<int>{0, 2}));
+  EXPECT_EQ(cage.graph.num_nodes(), 2);
+  EXPECT_EQ(cage.graph.num_edges(), 4);
+}
+
 TEST(CageNet, TheStraightestLoopDoesNotKeepOutACageItCannotJoin) {
   // A dumbbell's principal sections: the loop round its bar is the straightest, but any loop
   // crossing it crosses it twice a bar's width apart, closer than two knots; the two loops

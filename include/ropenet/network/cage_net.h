@@ -54,9 +54,9 @@ struct CageResult {
 /// same starts); of those not left out and straight to `admit_pull` that do not cross themselves, the cage is grown
 /// from each as a seed in turn (straightest first): a loop joins if it crosses a loop already in
 /// it and fits (its crossings two knot sizes from every other crossing, no touch away from
-/// them), up to `max_loops`; the cage of the most loops is kept (ties: the straighter seed);
-/// knots at its crossings; where `offers_slings` is set, a cage it accepts wins over any it does
-/// not. No net (`why_not`) if fewer than two loops are straight enough or no two of them
+/// them), up to `max_loops`; of the grown sets, one whose loops cross at two places or more
+/// wins over one that does not, then one `offers_slings` (where set) accepts over one it does
+/// not, then the most loops (ties: the straighter seed); knots at its crossings. No net (`why_not`) if fewer than two loops are straight enough or no two of them
 /// cross cleanly at two places.
 CageResult cage_net(const SurfaceDistance& distance, const std::vector<Polyline>& starts, const CageOptions& options,
                     const std::vector<ClosedGeodesicResult>& settled = {});
