@@ -2,12 +2,14 @@
 // pull, length, steps, time); with CAGE=1, the cage made of them, shortened between its knots and
 // then tightened at one tension, with each knot's residuals, height over the surface and pull.
 // `[STARTS=0|1|2] [LIFT=1] [MAXLOOPS=n] [ONLY=start] [CAGE=1] build/bench/cage_probe MESH [max_steps]`
-// LIFT: with the loops in vertical planes through the plumb line; MAXLOOPS: at most n in the cage.
+// LIFT: with the loops in vertical planes through the plumb line; MAXLOOPS: at most n in the cage;
+// CUTS=1: every segment of the cage as made that cuts the object (how deep, where).
 // STARTS: the principal sections, their hulls, or the 13 planes (default).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
+#include "ropenet/core/shortest_rope.h"
 #include "ropenet/intake/rope_size.h"
 #include "ropenet/loops/key_loops.h"
 #include "ropenet/network/cage_net.h"
@@ -57,6 +59,18 @@ int main(int argc, char** argv) {
     std::printf("cage: %d knots, loops", cage.graph.num_nodes());
     for (int l : cage.chosen) std::printf(" %d", l);
     std::printf("%s\n", cage.why_not.c_str());
+    if (std::getenv("CUTS"))
+      for (int e = 0; e < cage.graph.num_edges(); ++e) {
+        const Polyline& l = cage.graph.edges[e].polyline;
+        for (size_t i = 1; i < l.size(); ++i)
+          if (segment_crosses_object(dist, l[i - 1], l[i])) {
+            double deepest = 1e9;
+            for (int s = 0; s <= 20; ++s) deepest = std::min(deepest, dist.query(l[i - 1] + (l[i] - l[i - 1]) * (s / 20.0)).signed_distance);
+            std::printf("  edge %d (loop %d) segment %zu/%zu cuts: length %.4f, deepest %.5f, ends at %.5f %.5f\n", e,
+                        cage.edge_loops[e], i, l.size(), (l[i] - l[i - 1]).norm(), deepest, dist.query(l[i - 1]).signed_distance,
+                        dist.query(l[i]).signed_distance);
+          }
+      }
     for (int pass = 0; pass < 2; ++pass) {
       TightenOptions to;
       to.rope_radius = g.clearance;
