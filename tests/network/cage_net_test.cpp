@@ -116,8 +116,9 @@ TEST(CageNet, ALoopThatCrossesNoOtherIsLeftOut) {
 TEST(CageNet, APairThatCrossesOnceDoesNotKeepOutAPairThatCrossesTwice) {
   const TriMesh mesh = unit_sphere();
   const SurfaceDistance distance(mesh);
-  const auto settled = [](Polyline loop, double pull) {
+  const auto settled = [](Polyline loop, double pull) {  // on the rope's clearance, as settled loops are
     ClosedGeodesicResult c;
+    for (Vec3& p : loop) p *= 1.02;
     loop.push_back(loop.front());
     c.loop = std::move(loop);
     c.max_pull = pull;
