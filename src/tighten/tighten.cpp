@@ -198,8 +198,10 @@ class KnotRelaxer {
     return false;
   }
 
-  // What knot k's four ropes leave unbalanced at one tension without friction (paper eq. 11):
-  // their unit pulls summed, less what touching knots and the surface can push back.
+  // What knot k's four ropes leave unbalanced at one tension (paper eq. 11): their unit pulls
+  // summed, less what touching knots and the surface can push back, and less what friction
+  // (the verdict's share of μ) holds of the sideways part: a knot friction holds, however far
+  // from frictionless balance (a corner pressed hard), asks no step of the others.
   Vec3 one_tension_imbalance(int k) const {
     const KnotForces f = forces(k);
     Vec3 pull = Vec3::Zero();
@@ -207,7 +209,10 @@ class KnotRelaxer {
     pull = without_touching_push(pull, f.touching);
     if (!f.in_contact) return pull;
     const double pn = pull.dot(f.normal);
-    return pn > 0 ? pull : Vec3(pull - pn * f.normal);
+    if (pn > 0) return pull;
+    const Vec3 sideways = pull - pn * f.normal;
+    const double held = kOneTensionFrictionShare * opt_.friction * -pn, n = sideways.norm();
+    return n > held ? Vec3(sideways * ((n - held) / n)) : Vec3::Zero();
   }
 
   double one_tension_cost() const {

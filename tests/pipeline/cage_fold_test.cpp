@@ -14,6 +14,7 @@
 #include "ropenet/pipeline.h"
 #include "ropenet/intake/shapes.h"
 #include "ropenet/network/cage_net.h"
+#include "ropenet/tighten/tighten.h"
 
 namespace ropenet {
 namespace {
@@ -83,6 +84,31 @@ TEST(CageFold, ThreeGreatCirclesHaveNoLoopThatFolds) {
                                              circle(Vec3::UnitZ(), 0, r, 0)});
   ASSERT_EQ(cage.graph.num_nodes(), 6);
   EXPECT_EQ(folded_cage_loop(mesh, kClearance, 0, cage), -1);
+}
+
+// The one-tension settling moves only knots friction does not hold: an equator and a small
+// circle 0.14 R off a great circle, knotted where they cross. The small circle turns sideways
+// by 0.14 of its bend over the sphere, within the ropes' ½ μ = 0.15, so friction holds its rope;
+// at each knot its strand is kinked sideways (about 0.017 of the tension, read over the knot's
+// size: more than the settling's tolerance without friction) but both loops press the knot on
+// the sphere, and ½ μ of that press holds it. Aimed at frictionless balance, the settling moved
+// such knots, trading them against knots that friction does not hold.
+TEST(OneTensionSettle, KnotsThatFrictionHoldsStayWhereTheyAre) {
+  const TriMesh mesh = unit_sphere();
+  const SurfaceDistance distance(mesh);
+  const double r = 0.5 + kClearance;
+  const CageResult cage = cage_of(distance, {circle(Vec3::UnitZ(), 0, r, 0), circle(Vec3::UnitX(), 0.14 * r, r, 0)});
+  ASSERT_EQ(cage.graph.num_nodes(), 2);
+  TightenOptions to;
+  to.rope_radius = kClearance;
+  to.friction = 0.3;
+  to.tension_ratio = 1;
+  to.one_tension_steps = 30;
+  const TightenResult t = tighten_net(mesh, cage.graph, to);
+  EXPECT_TRUE(t.stats.holds_at_one_tension) << t.stats.max_one_tension_friction_held;
+  EXPECT_GT(t.stats.max_one_tension_frictionless, 0.5 * to.residual_tol);
+  for (int k = 0; k < cage.graph.num_nodes(); ++k)
+    EXPECT_LT((t.graph.nodes[k] - cage.graph.nodes[k]).norm(), 1e-6) << "knot " << k;
 }
 
 // Two cages as made are the same where their knots and rope paths match within the tolerance.
