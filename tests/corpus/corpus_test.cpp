@@ -398,8 +398,11 @@ TEST_P(Corpus, AHoistPlanMeetsTheRiggingRulesAndCarriesTheWeight) {
   }
   // Safe means every rope and sling at or under the working load limit, and that limit is the
   // table's breaking force × knot efficiency / design factor.
+  // The largest pull: a sling's, an edge's at its ends, or an edge's along it (where friction
+  // holds the loaded rope, its tension peaks between the ends: the edge's stress records it).
   double max_tension = std::max(h.sling_tension_n[0], h.sling_tension_n[1]);
   for (const auto& t : h.edge_tension_n) max_tension = std::max({max_tension, t[0], t[1]});
+  max_tension = std::max(max_tension, h.max_stress_pa * M_PI * h.material.diameter_m * h.material.diameter_m / 4);
   const MaterialSpec* rope = find_material(h.material.name);
   ASSERT_NE(rope, nullptr);
   EXPECT_NEAR(h.material.working_load_limit_n,

@@ -85,7 +85,7 @@ class LastFacts : public Progress {
   std::map<std::string, double> numbers;
 };
 
-// The bunny at 100 kg: its net holds at one tension, but its plan is not safe; rounds of
+// Spot at 100 kg: its net holds at one tension, but its plan is not safe; rounds of
 // reinforcement are tried (the run times them), and where the reinforced net's plan is no
 // better the net before it is kept — and the facts the log ends with are that net's.
 TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
@@ -93,8 +93,8 @@ TEST(Pipeline, AReinforcementRoundThatIsNotKeptLeavesNoFactsBehind) {
   opt.mass_kg = 100;
   opt.stop_after = Stage::kHoist;
   LastFacts facts;
-  const std::string bunny = testing::mesh_path("bunny.off");
-  const RunResult r = run_pipeline(load_input(bunny), bunny, opt, &facts);
+  const std::string spot = testing::mesh_path("spot.obj");
+  const RunResult r = run_pipeline(load_input(spot), spot, opt, &facts);
   ASSERT_TRUE(r.hoist.has_value());
   ASSERT_FALSE(r.hoist->valid);
   ASSERT_LT(least_sling_tension(*r.hoist, M_PI / 3), r.hoist->material.working_load_limit_n);
